@@ -1,0 +1,195 @@
+#include "membrane/ring_shape.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "membrane/ring_energy.hpp"
+
+namespace rbcsph::membrane {
+
+std::vector<Vec2> makeCircle(int n, Real radius, Vec2 centre) {
+    RBCSPH_CHECK_GE(n, 3);
+    RBCSPH_CHECK_GT(radius, 0.0);
+    std::vector<Vec2> ring(static_cast<std::size_t>(n));
+    const Real dphi = 2 * std::numbers::pi / static_cast<Real>(n);
+    for (int i = 0; i < n; ++i) {
+        const Real phi = dphi * static_cast<Real>(i);
+        ring[static_cast<std::size_t>(i)] = centre + radius * Vec2{std::cos(phi), std::sin(phi)};
+    }
+    return ring;
+}
+
+void perturbMode(std::span<Vec2> ring, int mode, Real amplitude, Vec2 centre) {
+    for (Vec2& r : ring) {
+        const Vec2 d = r - centre;
+        const Real phi = std::atan2(d.y, d.x);
+        r = centre + (1 + amplitude * std::cos(static_cast<Real>(mode) * phi)) * d;
+    }
+}
+
+void perturbRandom(std::span<Vec2> ring, Real amplitude, std::uint64_t seed) {
+    std::mt19937_64 gen(seed);
+    std::uniform_real_distribution<Real> u(-amplitude, amplitude);
+    for (Vec2& r : ring) {
+        r.x += u(gen);
+        r.y += u(gen);
+    }
+}
+
+std::vector<Vec2> makeEvansFungSection(int n) {
+    RBCSPH_CHECK_GE(n, 3);
+    using EF = EvansFung;
+    std::vector<Vec2> ring(static_cast<std::size_t>(n));
+    const Real dphi = 2 * std::numbers::pi / static_cast<Real>(n);
+    for (int i = 0; i < n; ++i) {
+        const Real phi = dphi * static_cast<Real>(i);
+        const Real c = std::cos(phi);
+        const Real c2 = c * c;
+        ring[static_cast<std::size_t>(i)] = {
+            EF::diameter / 2 * c,
+            EF::diameter / 4 * std::sin(phi) * (EF::c0 + EF::c2 * c2 + EF::c4 * c2 * c2)};
+    }
+    return ring;
+}
+
+namespace {
+
+struct Moments {
+    Real area;     ///< signed (m^2)
+    Vec2 centroid; ///< (m)
+};
+
+Moments areaMoments(std::span<const Vec2> ring) {
+    const std::size_t n = ring.size();
+    Real twiceA = 0;
+    Vec2 c6;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = ring[i];
+        const Vec2 b = ring[(i + 1) % n];
+        const Real w = cross(a, b);
+        twiceA += w;
+        c6 += w * (a + b);
+    }
+    return {twiceA / 2, c6 / (3 * twiceA)};
+}
+
+/// Extent along y of the intersection of the polygon with the vertical line x = u.
+Real thicknessAt(std::span<const Vec2> p, Real u) {
+    Real lo = std::numeric_limits<Real>::infinity();
+    Real hi = -lo;
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = p[i];
+        const Vec2 b = p[(i + 1) % n];
+        const Real xmin = std::min(a.x, b.x);
+        const Real xmax = std::max(a.x, b.x);
+        if (u < xmin || u > xmax) continue;
+        Real y;
+        if (xmax == xmin) {
+            lo = std::min({lo, a.y, b.y});
+            hi = std::max({hi, a.y, b.y});
+            continue;
+        }
+        y = a.y + (b.y - a.y) * (u - a.x) / (b.x - a.x);
+        lo = std::min(lo, y);
+        hi = std::max(hi, y);
+    }
+    return hi >= lo ? hi - lo : Real(0);
+}
+
+}  // namespace
+
+std::vector<Vec2> alignShape(std::span<const Vec2> ring, bool majorAxisVertical, Vec2 centre) {
+    const ShapeMetrics m = measureShape(ring);
+    const Real target = majorAxisVertical ? std::numbers::pi / 2 : Real(0);
+    const Real rot = target - m.majorAxisAngle;
+    const Real c = std::cos(rot);
+    const Real s = std::sin(rot);
+    std::vector<Vec2> out(ring.size());
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+        const Vec2 d = ring[i] - m.centroid;
+        out[i] = centre + Vec2{c * d.x - s * d.y, s * d.x + c * d.y};
+    }
+    return out;
+}
+
+ShapeMetrics measureShape(std::span<const Vec2> ring) {
+    RBCSPH_CHECK_GE(ring.size(), std::size_t{3});
+    const std::size_t n = ring.size();
+    const Moments mom = areaMoments(ring);
+    // Second moments of area about the centroid (signed by orientation; divided by the signed
+    // area below, so the tensor is positive for either orientation).
+    Real ixx = 0;
+    Real iyy = 0;
+    Real ixy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = ring[i] - mom.centroid;
+        const Vec2 b = ring[(i + 1) % n] - mom.centroid;
+        const Real w = cross(a, b);
+        ixx += (a.x * a.x + a.x * b.x + b.x * b.x) * w;
+        iyy += (a.y * a.y + a.y * b.y + b.y * b.y) * w;
+        ixy += (a.x * b.y + 2 * a.x * a.y + 2 * b.x * b.y + b.x * a.y) * w;
+    }
+    ixx /= 12 * mom.area;
+    iyy /= 12 * mom.area;
+    ixy /= 24 * mom.area;
+    ShapeMetrics m;
+    m.centroid = mom.centroid;
+    m.majorAxisAngle = Real(0.5) * std::atan2(2 * ixy, ixx - iyy);
+    const Real c = std::cos(m.majorAxisAngle);
+    const Real s = std::sin(m.majorAxisAngle);
+    std::vector<Vec2> q(n);  // (u, v): u along the major axis, v across it
+    Real umin = std::numeric_limits<Real>::infinity();
+    Real umax = -umin;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 d = ring[i] - mom.centroid;
+        q[i] = {c * d.x + s * d.y, -s * d.x + c * d.y};
+        umin = std::min(umin, q[i].x);
+        umax = std::max(umax, q[i].x);
+    }
+    m.length = umax - umin;
+    for (const Vec2& v : q) {
+        const Real t = thicknessAt(q, v.x);
+        if (v.x < 0) m.rimThicknessA = std::max(m.rimThicknessA, t);
+        if (v.x > 0) m.rimThicknessB = std::max(m.rimThicknessB, t);
+    }
+    m.rimThickness = std::max(m.rimThicknessA, m.rimThicknessB);
+    m.centreThickness = thicknessAt(q, 0);
+    m.area = std::abs(mom.area);
+    m.perimeter = perimeter(ring);
+    m.reducedArea = 4 * std::numbers::pi * m.area / (m.perimeter * m.perimeter);
+    return m;
+}
+
+std::vector<Vec2> loadShape(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    if (!in) throw UserError(file.string() + ": cannot open shape file");
+    std::string line;
+    std::vector<Vec2> ring;
+    int lineNo = 0;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        if (lineNo == 1 || line.empty()) continue;  // header "x [m],y [m]"
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream ls(line);
+        Vec2 r;
+        std::string rest;
+        if (!(ls >> r.x >> r.y) || (ls >> rest) || !std::isfinite(r.x) || !std::isfinite(r.y))
+            throw UserError(file.string() + ":" + std::to_string(lineNo) +
+                            ": expected two finite numbers 'x,y' (m)");
+        ring.push_back(r);
+    }
+    if (ring.size() < 3)
+        throw UserError(file.string() + ": a ring needs at least 3 points, found " +
+                        std::to_string(ring.size()));
+    return ring;
+}
+
+}  // namespace rbcsph::membrane
