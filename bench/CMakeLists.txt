@@ -1,0 +1,10 @@
+# Benchmark programs (never timed tests): Google Benchmark kernels in bench/*.cpp.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  file(GLOB _bench CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+  foreach(src ${_bench})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE rbcsph_scenario benchmark::benchmark rbcsph_warnings)
+  endforeach()
+endif()

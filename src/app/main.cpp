@@ -1,0 +1,42 @@
+/// \file Entry point: CLI parsing and the mapping of error channels to exit codes.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+    using namespace rbcsph;
+    CLI::App app{
+        "rbcsph: red blood cells deforming in microvessels, 2D SPH + spring-network membrane.\n"
+        "Cases are TOML files in SI units (see cases/ and docs/). Examples:\n"
+        "  rbcsph run cases/poiseuille_startup.toml --out runs/pois\n"
+        "  rbcsph run cases/couette_startup.toml --out runs/c --set time.end=0.1 --overwrite\n"
+        "  rbcsph relax cases/rbc_rest.toml --out runs/rest\n"
+        "Exit codes: 0 ok, 1 internal error, 2 bad input, 3 unstable run.",
+        "rbcsph"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("rbcsph ") + "0.1.0");
+    app::Action action;
+    app::addRunCommand(app, action);
+    app::addRelaxCommand(app, action);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : kExitUserError;
+    }
+    try {
+        return action ? action() : kExitUserError;
+    } catch (const UserError& e) {
+        std::fprintf(stderr, "rbcsph: error: %s\n", e.what());
+        return kExitUserError;
+    } catch (const InstabilityError& e) {
+        std::fprintf(stderr, "rbcsph: unstable run: %s\n", e.what());
+        return kExitInstability;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "rbcsph: internal error: %s\n", e.what());
+        return kExitInternal;
+    }
+}

@@ -1,0 +1,27 @@
+#pragma once
+/// \file The simulation box: periodic along x, bounded along y (walls live inside the box).
+#include <cmath>
+
+#include "core/types.hpp"
+
+namespace rbcsph {
+
+struct Box {
+    Real xlo = 0, xhi = 1;  ///< periodic extent along x (m)
+    Real ylo = 0, yhi = 1;  ///< bounding extent along y (m), including wall layers
+
+    constexpr Real lx() const noexcept { return xhi - xlo; }
+    constexpr Real ly() const noexcept { return yhi - ylo; }
+    /// Minimum-image separation along x (periodic); y is not periodic.
+    Real wrapDx(Real dx) const noexcept { return dx - lx() * std::nearbyint(dx / lx()); }
+    Vec2 minimumImage(Vec2 d) const noexcept { return {wrapDx(d.x), d.y}; }
+    /// Map x into [xlo, xhi).
+    Real wrapX(Real x) const noexcept {
+        Real s = x - lx() * std::floor((x - xlo) / lx());
+        if (s >= xhi) s -= lx();  // guard round-off at the upper edge
+        if (s < xlo) s = xlo;
+        return s;
+    }
+};
+
+}  // namespace rbcsph

@@ -1,0 +1,18 @@
+#pragma once
+/// \file Symplectic kick-drift-kick (velocity Verlet) pieces, applied by Simulation::step:
+///   v^{n+1/2} = v^n + dt/2 a^n,  rho^{n+1/2} = rho^n + dt/2 drho^n      (kick, fluid only)
+///   x^{n+1}   = x^n + dt v^{n+1/2}                                       (drift, all particles;
+///                                                                         walls move at their
+///                                                                         prescribed velocity)
+///   forces at x^{n+1}, then v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}, likewise rho.
+#include "core/box.hpp"
+#include "core/particles.hpp"
+
+namespace rbcsph::integrate {
+
+/// v += dt a and rho += dt drho for every non-wall particle.
+void kick(ParticleSet& ps, Real dt);
+/// x += dt v for every particle, x wrapped into the periodic box.
+void drift(ParticleSet& ps, const Box& box, Real dt);
+
+}  // namespace rbcsph::integrate

@@ -1,0 +1,26 @@
+#pragma once
+/// \file Time-step limits for weakly compressible SPH (Morris, Fox & Zhu 1997; REFERENCES.md
+/// section 2) and the Morris 1997 sound-speed criterion.
+#include <string>
+
+#include "core/types.hpp"
+
+namespace rbcsph::integrate {
+
+struct TimeStepLimits {
+    Real cfl = 0;      ///< 0.25 h / c                 (s)
+    Real viscous = 0;  ///< 0.125 h^2 / nu_max         (s)
+    Real force = 0;    ///< 0.25 sqrt(h / |a|_max)     (s); infinite when |a|_max = 0
+    Real smallest() const noexcept;
+    /// "cfl", "viscous" or "force": which limit is the smallest.
+    std::string limiting() const;
+};
+
+/// h (m), c (m/s), nuMax = max mu/rho0 over phases (m^2/s), accelMax (m/s^2).
+TimeStepLimits timeStepLimits(Real h, Real c, Real nuMax, Real accelMax);
+
+/// Morris 1997: c^2 >= max(V^2/delta, nu V/(L delta), F L/delta) with delta = 0.01 (a 1 %
+/// density variation). V: velocity scale (m/s), L: length scale (m), F: body force (m/s^2).
+Real soundSpeedMorris1997(Real velocity, Real length, Real nu, Real bodyForce, Real delta = 0.01);
+
+}  // namespace rbcsph::integrate

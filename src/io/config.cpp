@@ -1,0 +1,324 @@
+#include "io/config.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace rbcsph::io {
+
+namespace {
+
+std::string formatReal(Real v) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    return os.str();
+}
+
+/// Text of a node for messages.
+std::string nodeText(const toml::node& n) {
+    if (auto s = n.value<std::string>(); s && n.is_string()) return '"' + *s + '"';
+    std::ostringstream os;
+    n.visit([&os](const auto& v) { os << v; });
+    return os.str();
+}
+
+std::string nodeType(const toml::node& n) {
+    switch (n.type()) {
+        case toml::node_type::string: return "a string";
+        case toml::node_type::integer: return "an integer";
+        case toml::node_type::floating_point: return "a number";
+        case toml::node_type::boolean: return "a boolean";
+        case toml::node_type::array: return "an array";
+        case toml::node_type::table: return "a table";
+        default: return "a date/time";
+    }
+}
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j)
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+/// Collect every leaf key "a.b.c" of a table.
+void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
+    for (const auto& [k, v] : t) {
+        std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+        if (const auto* sub = v.as_table())
+            collectLeaves(*sub, key, out);
+        else
+            out.push_back(key);
+    }
+}
+
+}  // namespace
+
+std::string Bounds::describe() const {
+    const bool hasMin = std::isfinite(min), hasMax = std::isfinite(max);
+    std::string s = "a finite number";
+    if (hasMin && hasMax)
+        s = "a number in " + std::string(minExclusive ? "(" : "[") + formatReal(min) + ", " +
+            formatReal(max) + (maxExclusive ? ")" : "]");
+    else if (hasMin)
+        s = "a number " + std::string(minExclusive ? "> " : ">= ") + formatReal(min);
+    else if (hasMax)
+        s = "a number " + std::string(maxExclusive ? "< " : "<= ") + formatReal(max);
+    return s;
+}
+
+bool Bounds::contains(Real v) const {
+    if (!std::isfinite(v)) return false;
+    if (minExclusive ? !(v > min) : !(v >= min)) return false;
+    if (maxExclusive ? !(v < max) : !(v <= max)) return false;
+    return true;
+}
+
+struct Config::Impl {
+    std::string source;
+    toml::table input;
+    toml::table resolved;
+    std::set<std::string> used;
+
+    const toml::node* find(std::string_view key) const {
+        return input.at_path(key).node();
+    }
+    [[noreturn]] void fail(std::string_view key, const std::string& value, std::string_view msg) const {
+        std::string s = source + ": " + std::string(key);
+        if (!value.empty()) s += " = " + value;
+        s += ": " + std::string(msg);
+        throw UserError(s);
+    }
+    template <class T>
+    void record(std::string_view key, T value) {
+        used.insert(std::string(key));
+        // Insert into nested tables of `resolved`.
+        toml::table* t = &resolved;
+        std::string k(key);
+        std::size_t pos;
+        while ((pos = k.find('.')) != std::string::npos) {
+            const std::string head = k.substr(0, pos);
+            auto it = t->find(head);
+            if (it == t->end() || !it->second.is_table()) t->insert_or_assign(head, toml::table{});
+            t = (*t)[head].as_table();
+            k = k.substr(pos + 1);
+        }
+        t->insert_or_assign(k, value);
+    }
+};
+
+Config::Config(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Config::Config(Config&&) noexcept = default;
+Config& Config::operator=(Config&&) noexcept = default;
+Config::~Config() = default;
+
+Config Config::fromString(std::string_view text, std::string sourceName) {
+    auto impl = std::make_unique<Impl>();
+    impl->source = std::move(sourceName);
+    try {
+        impl->input = toml::parse(text, impl->source);
+    } catch (const toml::parse_error& e) {
+        std::ostringstream os;
+        os << impl->source << ":" << e.source().begin.line << ": invalid TOML: " << e.description();
+        throw UserError(os.str());
+    }
+    return Config(std::move(impl));
+}
+
+Config Config::fromFile(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw UserError(file.string() + ": cannot open case file (missing or unreadable)");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    if (text.find('\0') != std::string::npos)
+        throw UserError(file.string() + ": invalid TOML: file contains a NUL byte");
+    return fromString(text, file.string());
+}
+
+void Config::applyOverride(std::string_view assignment) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string_view::npos || eq == 0)
+        throw UserError("--set " + std::string(assignment) + ": expected section.key=value");
+    std::string key(assignment.substr(0, eq));
+    std::string value(assignment.substr(eq + 1));
+    key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }),
+              key.end());
+    if (key.find('.') == std::string::npos)
+        throw UserError("--set " + std::string(assignment) + ": expected section.key=value");
+    toml::table parsed;
+    try {
+        parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+        parsed = toml::table{};
+        parsed.insert("v", value);  // a bare word: take it as a string
+    }
+    toml::table* t = &impl_->input;
+    std::string k = key;
+    std::size_t pos;
+    while ((pos = k.find('.')) != std::string::npos) {
+        const std::string head = k.substr(0, pos);
+        auto it = t->find(head);
+        if (it == t->end()) t->insert_or_assign(head, toml::table{});
+        else if (!it->second.is_table())
+            throw UserError("--set " + std::string(assignment) + ": " + head + " is not a table");
+        t = (*t)[head].as_table();
+        k = k.substr(pos + 1);
+    }
+    t->insert_or_assign(k, *parsed["v"].node());
+}
+
+bool Config::has(std::string_view key) const { return impl_->find(key) != nullptr; }
+
+Real Config::real(std::string_view key, Real def, Bounds bounds) {
+    const toml::node* n = impl_->find(key);
+    Real v = def;
+    if (n) {
+        if (n->is_floating_point()) v = *n->value<double>();
+        else if (n->is_integer()) v = static_cast<Real>(*n->value<std::int64_t>());
+        else impl_->fail(key, nodeText(*n), "expected " + bounds.describe() + ", got " + nodeType(*n));
+    }
+    if (!bounds.contains(v)) impl_->fail(key, formatReal(v), "expected " + bounds.describe());
+    impl_->record(key, v);
+    return v;
+}
+
+Real Config::requiredReal(std::string_view key, Bounds bounds) {
+    if (!impl_->find(key)) impl_->fail(key, "", "missing; expected " + bounds.describe());
+    return real(key, 0.0, bounds);
+}
+
+std::optional<Real> Config::realOrAuto(std::string_view key, std::optional<Real> def, Bounds bounds) {
+    const toml::node* n = impl_->find(key);
+    if (!n) {
+        if (!def) { impl_->record(key, std::string("auto")); return std::nullopt; }
+        return real(key, *def, bounds);
+    }
+    if (n->is_string()) {
+        if (*n->value<std::string>() == "auto") { impl_->record(key, std::string("auto")); return std::nullopt; }
+        impl_->fail(key, nodeText(*n), "expected \"auto\" or " + bounds.describe());
+    }
+    if (!n->is_number())
+        impl_->fail(key, nodeText(*n), "expected \"auto\" or " + bounds.describe() + ", got " + nodeType(*n));
+    return real(key, 0.0, bounds);
+}
+
+long long Config::integer(std::string_view key, long long def, long long min, long long max) {
+    const toml::node* n = impl_->find(key);
+    long long v = def;
+    const std::string want = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+    if (n) {
+        if (n->is_integer()) v = *n->value<std::int64_t>();
+        else if (n->is_floating_point()) {
+            const double d = *n->value<double>();
+            if (!std::isfinite(d) || d != std::floor(d) || std::fabs(d) > 9e15)
+                impl_->fail(key, nodeText(*n), "expected " + want);
+            v = static_cast<long long>(d);
+        } else impl_->fail(key, nodeText(*n), "expected " + want + ", got " + nodeType(*n));
+    }
+    if (v < min || v > max) impl_->fail(key, std::to_string(v), "expected " + want);
+    impl_->record(key, static_cast<std::int64_t>(v));
+    return v;
+}
+
+bool Config::boolean(std::string_view key, bool def) {
+    const toml::node* n = impl_->find(key);
+    bool v = def;
+    if (n) {
+        if (!n->is_boolean()) impl_->fail(key, nodeText(*n), "expected true or false, got " + nodeType(*n));
+        v = *n->value<bool>();
+    }
+    impl_->record(key, v);
+    return v;
+}
+
+namespace {
+std::string joinQuoted(const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + v[i] + "\"";
+    return s;
+}
+}  // namespace
+
+std::string Config::string(std::string_view key, std::string def, const std::vector<std::string>& allowed) {
+    const toml::node* n = impl_->find(key);
+    std::string v = std::move(def);
+    if (n) {
+        if (!n->is_string()) impl_->fail(key, nodeText(*n), "expected a string, got " + nodeType(*n));
+        v = *n->value<std::string>();
+    }
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+        impl_->fail(key, '"' + v + '"', "expected one of " + joinQuoted(allowed));
+    impl_->record(key, v);
+    return v;
+}
+
+std::vector<std::string> Config::stringList(std::string_view key, std::vector<std::string> def,
+                                            const std::vector<std::string>& allowed) {
+    const toml::node* n = impl_->find(key);
+    std::vector<std::string> v = std::move(def);
+    if (n) {
+        const auto* arr = n->as_array();
+        if (!arr) impl_->fail(key, nodeText(*n), "expected an array of strings, got " + nodeType(*n));
+        v.clear();
+        for (const auto& e : *arr) {
+            if (!e.is_string()) impl_->fail(key, nodeText(*n), "expected an array of strings");
+            v.push_back(*e.value<std::string>());
+        }
+    }
+    for (const auto& s : v)
+        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
+            impl_->fail(key, '"' + s + '"', "expected each of " + joinQuoted(allowed));
+    toml::array out;
+    for (const auto& s : v) out.push_back(s);
+    impl_->record(key, out);
+    return v;
+}
+
+void Config::finish() const {
+    std::vector<std::string> leaves;
+    collectLeaves(impl_->input, "", leaves);
+    for (const auto& k : leaves) {
+        if (impl_->used.count(k)) continue;
+        std::string best;
+        std::size_t bestD = 4;
+        for (const auto& u : impl_->used) {
+            const std::size_t d = editDistance(k, u);
+            if (d < bestD) { bestD = d; best = u; }
+        }
+        std::string msg = "unknown key";
+        if (!best.empty()) msg += " (did you mean '" + best + "'?)";
+        const toml::node* n = impl_->find(k);
+        impl_->fail(k, n ? nodeText(*n) : "", msg);
+    }
+}
+
+std::string Config::resolvedToml() const {
+    std::ostringstream os;
+    os << "# Resolved configuration: every key the run used, defaults filled in (SI units).\n"
+       << "# Source: " << impl_->source << "\n\n"
+       << impl_->resolved << "\n";
+    return os.str();
+}
+
+const std::string& Config::source() const { return impl_->source; }
+
+void Config::fail(std::string_view key, std::string_view message) const {
+    const toml::node* n = impl_->find(key);
+    impl_->fail(key, n ? nodeText(*n) : "", message);
+}
+
+}  // namespace rbcsph::io

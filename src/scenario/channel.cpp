@@ -1,0 +1,128 @@
+#include "scenario/channel.hpp"
+
+#include <cmath>
+
+#include "analysis/analytic.hpp"
+#include "core/error.hpp"
+
+namespace rbcsph::scenario {
+
+namespace {
+/// n such that n * spacing == extent (to 1e-6 relative), else UserError on `key`.
+int latticeCount(const io::Config& cfg, const char* key, Real extent, Real spacing) {
+    const Real n = extent / spacing;
+    const Real r = std::round(n);
+    if (r < 1 || std::fabs(n - r) > 1e-6 * r)
+        cfg.fail(key, "must be a whole multiple of fluid.spacing (" + std::to_string(spacing) + " m)");
+    return static_cast<int>(r);
+}
+}  // namespace
+
+ChannelCase parseChannelCase(io::Config& cfg) {
+    using io::Bounds;
+    ChannelCase c;
+    c.length = cfg.requiredReal("domain.length", Bounds::positive());
+    c.width = cfg.requiredReal("domain.width", Bounds::positive());
+    c.spacing = cfg.requiredReal("fluid.spacing", Bounds::positive());
+    c.density = cfg.real("fluid.density", 1025.0, Bounds::positive());
+    c.viscosity = cfg.real("fluid.viscosity", 1e-3, Bounds::positive());
+    c.soundSpeed = cfg.realOrAuto("fluid.sound_speed", std::nullopt, Bounds::positive());
+    c.eos = cfg.string("fluid.eos", "linear", sph::eosNames());
+    c.backgroundPressure = cfg.real("fluid.background_pressure", 0.0, Bounds::nonNegative());
+    c.hOverDx = cfg.real("sph.h_over_dx", 1.3, Bounds::closed(1.0, 2.0));
+    c.bodyForce = cfg.real("drive.body_force", 0.0);
+    c.bottomVelocity = cfg.real("walls.bottom_velocity", 0.0);
+    c.topVelocity = cfg.real("walls.top_velocity", 0.0);
+    c.wallRepulsion = cfg.real("walls.repulsion", 0.0, Bounds::nonNegative());
+    c.endTime = cfg.requiredReal("time.end", Bounds::positive());
+    c.dt = cfg.realOrAuto("time.dt", std::nullopt, Bounds::positive());
+    c.dtSafety = cfg.real("time.safety", 1.0, {0.0, 1.0, true, false});
+    c.outputInterval = cfg.real("output.interval", c.endTime / 10, Bounds::positive());
+    c.writeFrames = cfg.boolean("output.frames", true);
+    c.maxParticles = cfg.integer("limits.max_particles", 20'000'000, 1, 2'000'000'000);
+
+    // Cross-key checks (each names the key at fault).
+    if (c.spacing >= c.width) cfg.fail("fluid.spacing", "must be smaller than domain.width");
+    const int across = latticeCount(cfg, "domain.width", c.width, c.spacing);
+    const int along = latticeCount(cfg, "domain.length", c.length, c.spacing);
+    const Real support = 2.0 * c.hOverDx * c.spacing;
+    if (c.length < 3.0 * support)
+        cfg.fail("domain.length", "must be at least 3 kernel supports (3 * 2 * h = " + std::to_string(3 * support) +
+                                      " m) for the periodic cell list");
+    const int layers = static_cast<int>(std::ceil(support / c.spacing - 1e-9));
+    const double count = static_cast<double>(along) * (across + 2.0 * layers);
+    if (count > static_cast<double>(c.maxParticles))
+        cfg.fail("fluid.spacing", "would need " + std::to_string(static_cast<long long>(count)) +
+                                      " particles, more than limits.max_particles");
+    if (c.outputInterval > c.endTime) cfg.fail("output.interval", "must not exceed time.end");
+    if (c.dt && *c.dt > c.endTime) cfg.fail("time.dt", "must not exceed time.end");
+    return c;
+}
+
+BuiltChannel buildChannel(const ChannelCase& c) {
+    BuiltChannel b;
+    const Real dx = c.spacing;
+    b.across = static_cast<int>(std::round(c.width / dx));
+    b.along = static_cast<int>(std::round(c.length / dx));
+    const Real h = c.hOverDx * dx;
+    b.wallLayers = static_cast<int>(std::ceil(2.0 * h / dx - 1e-9));
+    b.nu = c.viscosity / c.density;
+
+    // Sound speed: given, or Morris 1997 from the flow's own scales.
+    const Real peak = analysis::channelPeakSpeed(c.bodyForce, c.bottomVelocity, c.topVelocity, b.nu, c.width);
+    b.soundSpeedAuto = !c.soundSpeed.has_value();
+    b.soundSpeed = c.soundSpeed ? *c.soundSpeed
+                                : integrate::soundSpeedMorris1997(peak, c.width, b.nu, std::fabs(c.bodyForce));
+
+    auto& p = b.params;
+    p.box = Box{0.0, c.length, -b.wallLayers * dx, c.width + b.wallLayers * dx};
+    p.fluid.h = h;
+    p.fluid.eos = sph::Eos{sph::eosFromName(c.eos), b.soundSpeed, c.backgroundPressure};
+    for (int ph = 0; ph < kPhaseCount; ++ph) {
+        p.fluid.phases.rho0[static_cast<std::size_t>(ph)] = c.density;
+        p.fluid.phases.mu[static_cast<std::size_t>(ph)] = c.viscosity;
+    }
+    p.fluid.repulsion = sph::RepulsionMonaghan1994{c.wallRepulsion, dx};
+    if (c.wallRepulsion > 0)
+        p.fluid.repulsionPairs[static_cast<std::size_t>(Phase::Plasma)][static_cast<std::size_t>(Phase::Wall)] = true;
+    p.bodyForce[static_cast<std::size_t>(Phase::Plasma)] = Vec2{c.bodyForce, 0.0};
+
+    b.limits = integrate::timeStepLimits(h, b.soundSpeed, b.nu, std::fabs(c.bodyForce));
+    if (c.dt) {
+        p.dt = *c.dt;
+        b.dtChoice = "given";
+    } else {
+        // The largest step within the limits that divides the output interval exactly, so
+        // frames fall on the requested times.
+        const Real target = c.dtSafety * b.limits.smallest();
+        const Real steps = std::ceil(c.outputInterval / target - 1e-9);
+        p.dt = c.outputInterval / steps;
+        b.dtChoice = "auto (" + b.limits.limiting() + " limit)";
+    }
+
+    const Real m = c.density * dx * dx;  // mass per unit depth (kg/m)
+    std::int64_t id = 0;
+    b.particles.reserve(static_cast<std::size_t>(b.along) * (b.across + 2 * b.wallLayers));
+    for (int j = -b.wallLayers; j < b.across + b.wallLayers; ++j) {
+        const bool wall = j < 0 || j >= b.across;
+        const Real vw = j < 0 ? c.bottomVelocity : c.topVelocity;
+        for (int i = 0; i < b.along; ++i) {
+            ParticleInit pi;
+            pi.r = {(i + 0.5) * dx, (j + 0.5) * dx};
+            pi.v = wall ? Vec2{vw, 0.0} : Vec2{};
+            pi.rho = c.density;
+            pi.mass = m;
+            pi.phase = wall ? Phase::Wall : Phase::Plasma;
+            pi.id = id++;
+            b.particles.add(pi);
+        }
+    }
+    return b;
+}
+
+Real channelAnalytic(const ChannelCase& c, Real y, Real t) {
+    return analysis::channelStartup(y, t, c.bodyForce, c.bottomVelocity, c.topVelocity, c.viscosity / c.density,
+                                    c.width);
+}
+
+}  // namespace rbcsph::scenario

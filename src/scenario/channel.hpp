@@ -1,0 +1,58 @@
+#pragma once
+/// \file Channel flows between two walls, periodic along x: start-up Poiseuille (body force)
+/// and Couette (moving walls), the solver's validation cases (Morris, Fox & Zhu 1997).
+#include <optional>
+#include <string>
+
+#include "core/particles.hpp"
+#include "integrate/timestep.hpp"
+#include "io/config.hpp"
+#include "sim/simulation.hpp"
+
+namespace rbcsph::scenario {
+
+/// The keys of a channel case (SI units); see cases/poiseuille_startup.toml.
+struct ChannelCase {
+    Real length = 0;             ///< domain.length: periodic extent along x (m)
+    Real width = 0;              ///< domain.width: wall to wall along y (m)
+    Real spacing = 0;            ///< fluid.spacing: lattice spacing dx (m)
+    Real density = 1025;         ///< fluid.density: plasma reference density (kg/m^3)
+    Real viscosity = 1e-3;       ///< fluid.viscosity (Pa s)
+    std::optional<Real> soundSpeed;  ///< fluid.sound_speed (m/s) or auto (Morris 1997)
+    std::string eos = "linear";  ///< fluid.eos
+    Real backgroundPressure = 0; ///< fluid.background_pressure (Pa)
+    Real hOverDx = 1.3;          ///< sph.h_over_dx: smoothing length / spacing
+    Real bodyForce = 0;          ///< drive.body_force (m/s^2 along +x)
+    Real bottomVelocity = 0;     ///< walls.bottom_velocity (m/s)
+    Real topVelocity = 0;        ///< walls.top_velocity (m/s)
+    Real wallRepulsion = 0;      ///< walls.repulsion: Monaghan 1994 strength D (m^2/s^2), 0 = off
+    Real endTime = 0;            ///< time.end (s)
+    std::optional<Real> dt;      ///< time.dt (s) or auto
+    Real dtSafety = 1.0;         ///< time.safety: fraction of the smallest stability limit for auto
+    Real outputInterval = 0;     ///< output.interval (s)
+    bool writeFrames = true;     ///< output.frames: write VTU frames
+    long long maxParticles = 20'000'000;  ///< limits.max_particles (refused beyond)
+};
+
+/// Read and validate every key (no file is touched). Throws UserError.
+ChannelCase parseChannelCase(io::Config& cfg);
+
+struct BuiltChannel {
+    sim::SimulationParams params;
+    ParticleSet particles;
+    int across = 0, along = 0, wallLayers = 0;
+    Real soundSpeed = 0;
+    bool soundSpeedAuto = false;
+    integrate::TimeStepLimits limits;
+    std::string dtChoice;  ///< how dt was chosen, for the log
+    Real nu = 0;
+};
+
+/// Lattice of plasma particles in [0, length) x [0, width) at spacing dx (offset dx/2), wall
+/// layers of the same lattice below 0 and above width covering the kernel support.
+BuiltChannel buildChannel(const ChannelCase& c);
+
+/// Analytic start-up velocity for this case (superposition of Poiseuille and Couette).
+Real channelAnalytic(const ChannelCase& c, Real y, Real t);
+
+}  // namespace rbcsph::scenario

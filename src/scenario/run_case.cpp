@@ -1,0 +1,159 @@
+/// \file runCase: load a case, dispatch on [case] kind, run it with outputs.
+
+#include <chrono>
+#include <cstdio>
+#include <limits>
+
+#include "analysis/analytic.hpp"
+#include "analysis/profile.hpp"
+#include "core/error.hpp"
+#include "io/config.hpp"
+#include "io/run_dir.hpp"
+#include "scenario/channel.hpp"
+#include "scenario/run_output.hpp"
+
+namespace rbcsph::scenario {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void writeProfileRows(io::CsvWriter& csv, const analysis::Profile& p, const ChannelCase& c, Real t) {
+    for (std::size_t b = 0; b < p.y.size(); ++b)
+        csv.row({t, p.y[b], p.vx[b], channelAnalytic(c, p.y[b], t), static_cast<Real>(p.count[b])});
+}
+
+int runChannel(io::Config& cfg, const RunOptions& opt) {
+    const ChannelCase c = parseChannelCase(cfg);
+    cfg.finish();
+    BuiltChannel b = buildChannel(c);
+
+    // Everything is validated: only now touch the file system.
+    io::prepareOutputDir(opt.out, opt.overwrite);
+    io::writeFileAtomic(opt.out / "config.resolved.toml", cfg.resolvedToml());
+    io::Json runInfo = io::buildInfoJson(opt.threads, opt.commandLine);
+    runInfo.write(opt.out / "run.json");
+
+    const std::size_t nParticles = b.particles.size();
+    std::fprintf(stderr,
+                 "rbcsph: channel %d x %d fluid particles + %d wall layers per side (%zu particles), "
+                 "h = %.4g m, c = %.4g m/s (%s)\n"
+                 "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s, force %.3g s\n",
+                 b.along, b.across, b.wallLayers, nParticles, b.params.fluid.h, b.soundSpeed,
+                 b.soundSpeedAuto ? "auto, Morris 1997" : "given", b.params.dt, b.dtChoice.c_str(), b.limits.cfl,
+                 b.limits.viscous, b.limits.force);
+    if (b.params.dt > b.limits.smallest() * (1 + 1e-9))
+        std::fprintf(stderr, "rbcsph: warning: time.dt = %.4g s exceeds the %s stability limit %.4g s\n",
+                     b.params.dt, b.limits.limiting().c_str(), b.limits.smallest());
+
+    sim::Simulation s(b.params, std::move(b.particles));
+    s.initialise();
+    RunOutput out(opt.out, c.writeFrames);
+    io::CsvWriter profiles(opt.out / "profiles.csv",
+                           {{"time", "s"}, {"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"count", "1"}});
+    const Real peak = analysis::channelPeakSpeed(c.bodyForce, c.bottomVelocity, c.topVelocity, b.nu, c.width);
+    const int bins = b.across;
+    std::vector<Real> times, l2, linf;
+    auto sample = [&] {
+        const auto p = analysis::binVelocityX(s.particles(), Phase::Plasma, 0.0, c.width, bins);
+        writeProfileRows(profiles, p, c, s.time());
+        profiles.flush();
+        const Real t = s.time();
+        const auto e = analysis::profileError(p, [&](Real y) { return channelAnalytic(c, y, t); }, peak);
+        times.push_back(t);
+        l2.push_back(e.l2);
+        linf.push_back(e.linf);
+        return p;
+    };
+
+    out.frame(s);
+    sample();
+    const Real dt = s.dt();
+    const auto steps = static_cast<long long>(std::ceil(c.endTime / dt - 1e-6));
+    const Real framesPer = c.outputInterval / dt;
+    long long nextFrame = static_cast<long long>(std::llround(framesPer));
+    if (nextFrame < 1) nextFrame = 1;
+    int frameNo = 1;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto lastReport = t0;
+    try {
+        for (long long k = 1; k <= steps; ++k) {
+            s.step();
+            if (k == nextFrame || k == steps) {
+                out.frame(s);
+                sample();
+                ++frameNo;
+                nextFrame = std::max(k + 1, static_cast<long long>(std::llround(framesPer * frameNo)));
+            }
+            const auto now = std::chrono::steady_clock::now();
+            if (opt.progress && std::chrono::duration<double>(now - lastReport).count() > 0.5) {
+                opt.progress(static_cast<double>(k) / static_cast<double>(steps), s.time());
+                lastReport = now;
+            }
+        }
+    } catch (const InstabilityError&) {
+        // Keep the state that failed for ParaView beside the last good frame.
+        io::writeVtu(opt.out / "failed_state.vtu", s.particles(), s.time());
+        io::Json fail;
+        fail.set("status", "unstable").set("time", s.time()).set("step", s.stepCount());
+        fail.write(opt.out / "summary.json");
+        throw;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (opt.progress) opt.progress(1.0, s.time());
+
+    // Final profile alone (profile.csv) with the analytic value at the final time.
+    const auto pf = analysis::binVelocityX(s.particles(), Phase::Plasma, 0.0, c.width, bins);
+    {
+        io::CsvWriter last(opt.out / "profile.csv",
+                           {{"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"vx_steady", "m/s"}, {"count", "1"}});
+        constexpr Real inf = std::numeric_limits<Real>::infinity();
+        for (std::size_t k = 0; k < pf.y.size(); ++k)
+            last.row({pf.y[k], pf.vx[k], channelAnalytic(c, pf.y[k], s.time()), channelAnalytic(c, pf.y[k], inf),
+                      static_cast<Real>(pf.count[k])});
+    }
+    const auto steady = analysis::profileError(
+        pf, [&](Real y) { return channelAnalytic(c, y, std::numeric_limits<Real>::infinity()); }, peak);
+
+    io::Json summary;
+    summary.set("status", "ok")
+        .set("case", "channel")
+        .set("particles", static_cast<long long>(s.particles().size()))
+        .set("fluid_particles_across", b.across)
+        .set("wall_layers", b.wallLayers)
+        .set("smoothing_length_m", b.params.fluid.h)
+        .set("sound_speed_m_per_s", b.soundSpeed)
+        .set("dt_s", dt)
+        .set("dt_limit", b.limits.limiting())
+        .set("dt_limits_s", io::Json().set("cfl", b.limits.cfl).set("viscous", b.limits.viscous).set("force", b.limits.force))
+        .set("analytic_peak_speed_m_per_s", peak)
+        .set("sph_peak_speed_m_per_s", *std::max_element(pf.vx.begin(), pf.vx.end()))
+        .set("profile_times_s", times)
+        .set("profile_error_l2", l2)
+        .set("profile_error_linf", linf)
+        .set("final_error_l2", l2.back())
+        .set("final_error_linf", linf.back())
+        .set("steady_error_l2", steady.l2)
+        .set("steady_error_linf", steady.linf)
+        .set("timing", timingJson(s, wall, steps));
+    summary.write(opt.out / "summary.json");
+    runInfo.set("end_time", io::utcNow());
+    runInfo.write(opt.out / "run.json");
+    std::fprintf(stderr, "rbcsph: done in %.1f s; final profile error L2 %.3g, Linf %.3g (of peak %.3g m/s)\n", wall,
+                 l2.back(), linf.back(), peak);
+    if (opt.plots) runPlotScript(opt.scriptsDir, "plot_channel.py", opt.out);
+    return kExitOk;
+}
+
+}  // namespace
+
+int runCase(const RunOptions& opt) {
+    if (opt.caseFile.empty()) throw UserError("run: a case file is required (e.g. cases/poiseuille_startup.toml)");
+    io::Config cfg = io::Config::fromFile(opt.caseFile);
+    for (const auto& o : opt.overrides) cfg.applyOverride(o);
+    const std::string kind = cfg.string("case.kind", "channel", {"channel"});
+    cfg.string("case.description", "");
+    return runChannel(cfg, opt);
+}
+
+}  // namespace rbcsph::scenario

@@ -1,0 +1,134 @@
+#include "sim/simulation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "boundary/wall_adami2012.hpp"
+#include "core/error.hpp"
+#include "integrate/kick_drift.hpp"
+
+namespace rbcsph::sim {
+
+Simulation::Simulation(SimulationParams params, ParticleSet initial)
+    : params_(params), ps_(std::move(initial)), fluid_(params.fluid) {
+    RBCSPH_CHECK_GT(params_.dt, 0.0);
+    indexOfId_.assign(ps_.size(), 0);
+    for (std::size_t i = 0; i < ps_.size(); ++i) {
+        RBCSPH_CHECK_LT(static_cast<std::size_t>(ps_.id[i]), ps_.size());
+        indexOfId_[static_cast<std::size_t>(ps_.id[i])] = static_cast<std::uint32_t>(i);
+    }
+    tNeighbours_ = timers_.slot("neighbours");
+    tPressure_ = timers_.slot("pressure");
+    tWalls_ = timers_.slot("walls");
+    tFluid_ = timers_.slot("fluid");
+    tTerms_ = timers_.slot("membrane+coupling");
+    tIntegrate_ = timers_.slot("integration");
+    tGuards_ = timers_.slot("guards");
+}
+
+void Simulation::addForceTerm(std::unique_ptr<ForceTerm> term) { terms_.push_back(std::move(term)); }
+
+void Simulation::initialise() {
+    reorderByCell();
+    computeForces();
+    checkGuards();
+}
+
+void Simulation::step() {
+    const Real dt = params_.dt;
+    {
+        ScopedTimer t(timers_, tIntegrate_);
+        integrate::kick(ps_, 0.5 * dt);
+        integrate::drift(ps_, params_.box, dt);
+    }
+    time_ += dt;
+    ++step_;
+    if (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0) reorderByCell();
+    computeForces();
+    {
+        ScopedTimer t(timers_, tIntegrate_);
+        integrate::kick(ps_, 0.5 * dt);
+    }
+    ScopedTimer t(timers_, tGuards_);
+    checkGuards();
+}
+
+void Simulation::reorderByCell() {
+    ScopedTimer t(timers_, tNeighbours_);
+    cells_.build(params_.box, fluid_.kernel().support(), ps_.x, ps_.y);
+    ps_.permute(cells_.order());
+    for (std::size_t i = 0; i < ps_.size(); ++i)
+        indexOfId_[static_cast<std::size_t>(ps_.id[i])] = static_cast<std::uint32_t>(i);
+}
+
+void Simulation::computeForces() {
+    {
+        ScopedTimer t(timers_, tNeighbours_);
+        cells_.build(params_.box, fluid_.kernel().support(), ps_.x, ps_.y);
+    }
+    {
+        ScopedTimer t(timers_, tPressure_);
+        fluid_.computePressure(ps_);
+    }
+    {
+        ScopedTimer t(timers_, tWalls_);
+        boundary::updateWallsAdami2012(ps_, cells_, fluid_, params_.bodyForce);
+    }
+    {
+        ScopedTimer t(timers_, tFluid_);
+        fluid_.computeRates(ps_, cells_);
+        const std::size_t n = ps_.size();
+        const auto& g = params_.bodyForce;
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec2 gi = g[static_cast<std::size_t>(ps_.phase[i])];
+            if (ps_.phase[i] != static_cast<std::int32_t>(Phase::Wall)) {
+                ps_.ax[i] += gi.x;
+                ps_.ay[i] += gi.y;
+            }
+        }
+    }
+    if (!terms_.empty()) {
+        ScopedTimer t(timers_, tTerms_);
+        const ForceContext ctx{ps_, cells_, params_.box, indexOfId_, time_};
+        for (auto& term : terms_) term->addForces(ctx);
+    }
+}
+
+void Simulation::checkGuards() const {
+    const std::size_t n = ps_.size();
+    const Box& b = params_.box;
+    // First offending particle (smallest index) for a deterministic message.
+    std::size_t bad = n;
+    int kind = 0;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool finite = std::isfinite(ps_.x[i]) && std::isfinite(ps_.y[i]) && std::isfinite(ps_.vx[i]) &&
+                            std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&
+                            std::isfinite(ps_.ay[i]);
+        const bool inside = ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi;
+        const Real rho0 = params_.fluid.phases.rho0[static_cast<std::size_t>(ps_.phase[i])];
+        const bool band = std::fabs(ps_.rho[i] / rho0 - 1.0) <= params_.densityBand;
+        if (!(finite && inside && band) && i < bad) bad = i;
+    }
+    if (bad == n) return;
+    const std::size_t i = bad;
+    std::ostringstream os;
+    os.precision(6);
+    const bool finite = std::isfinite(ps_.x[i]) && std::isfinite(ps_.y[i]) && std::isfinite(ps_.vx[i]) &&
+                        std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&
+                        std::isfinite(ps_.ay[i]);
+    if (!finite) kind = 1;
+    else if (!(ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi)) kind = 2;
+    else kind = 3;
+    const char* what = kind == 1 ? "non-finite value (NaN or Inf)"
+                     : kind == 2 ? "particle left the domain along y"
+                                 : "density outside its band";
+    os << "guard '" << what << "' at step " << step_ << ", t = " << time_ << " s: particle id " << ps_.id[i]
+       << " (" << phaseName(ps_.phaseOf(i)) << ") at (" << ps_.x[i] << ", " << ps_.y[i] << ") m, v = ("
+       << ps_.vx[i] << ", " << ps_.vy[i] << ") m/s, rho = " << ps_.rho[i]
+       << " kg/m^3; reduce time.dt or check the case";
+    throw InstabilityError(os.str());
+}
+
+}  // namespace rbcsph::sim

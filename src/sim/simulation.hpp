@@ -1,0 +1,92 @@
+#pragma once
+/// \file Simulation: owns the particles, the box, the neighbour structure and the force terms,
+/// and advances them with kick-drift-kick. The whole time step is `step()` (one screen).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "core/timers.hpp"
+#include "neighbor/cell_list.hpp"
+#include "sph/fluid_forces.hpp"
+
+namespace rbcsph::sim {
+
+/// What a force term sees: the particles, the cell list on current positions, the box and the
+/// index of each particle id (ids are 0..N-1; indices change when particles are reordered).
+struct ForceContext {
+    ParticleSet& particles;
+    const neighbor::CellList& cells;
+    const Box& box;
+    const std::vector<std::uint32_t>& indexOfId;
+    Real time;
+};
+
+/// An extra force acting on some particles (e.g. the membrane, coupling module). It ADDS to
+/// ax, ay (m/s^2) after the SPH pair terms.
+class ForceTerm {
+public:
+    virtual ~ForceTerm() = default;
+    virtual std::string_view name() const = 0;
+    virtual void addForces(const ForceContext& ctx) = 0;
+};
+
+struct SimulationParams {
+    Box box{};
+    sph::FluidParams fluid{};
+    /// Body-force acceleration per phase (m/s^2); a pressure gradient -dp/dx = rho0 * F.
+    std::array<Vec2, kPhaseCount> bodyForce{};
+    Real dt = 0;                ///< time step (s)
+    int reorderInterval = 50;   ///< steps between sorting particles by cell (0: never)
+    /// Guards (checked each step): density must stay within [1-band, 1+band] rho0.
+    Real densityBand = 0.5;
+};
+
+class Simulation {
+public:
+    Simulation(SimulationParams params, ParticleSet initial);
+
+    void addForceTerm(std::unique_ptr<ForceTerm> term);
+    /// Compute pressures, wall states and accelerations of the initial state (a^0).
+    void initialise();
+    /// One kick-drift-kick step of dt. Throws InstabilityError when a guard trips.
+    void step();
+
+    Real time() const noexcept { return time_; }
+    long long stepCount() const noexcept { return step_; }
+    Real dt() const noexcept { return params_.dt; }
+    const SimulationParams& params() const noexcept { return params_; }
+    const ParticleSet& particles() const noexcept { return ps_; }
+    ParticleSet& particles() noexcept { return ps_; }
+    const std::vector<std::uint32_t>& indexOfId() const noexcept { return indexOfId_; }
+    const neighbor::CellList& cells() const noexcept { return cells_; }
+    const Timers& timers() const noexcept { return timers_; }
+    Timers& timers() noexcept { return timers_; }
+    /// Restore time and step count (checkpoint restart).
+    void setClock(Real time, long long step) { time_ = time; step_ = step; }
+
+    /// Throw InstabilityError naming the check, step, time and particle id if the state is
+    /// unphysical: NaN/Inf, a particle outside the box along y, density outside its band.
+    void checkGuards() const;
+
+private:
+    void computeForces();
+    void reorderByCell();
+
+    SimulationParams params_;
+    ParticleSet ps_;
+    neighbor::CellList cells_;
+    sph::FluidForces fluid_;
+    std::vector<std::unique_ptr<ForceTerm>> terms_;
+    std::vector<std::uint32_t> indexOfId_;
+    Timers timers_;
+    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_;
+    Real time_ = 0;
+    long long step_ = 0;
+};
+
+}  // namespace rbcsph::sim

@@ -1,0 +1,60 @@
+#pragma once
+/// \file The one SPH pair loop: continuity (paper eq. 8), pressure and Morris 1997 viscosity
+/// (paper eq. 9), and the Monaghan 1994 repulsion between the phase pairs a case wires up.
+///
+///   drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij
+///   dv_i/dt   = - sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij
+///               + sum_j m_j (mu_i + mu_j) (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2)) (v_i - v_j)
+///               + sum_j [repulsion wired for (phase_i, phase_j)]
+/// Wall particles j enter with their Adami 2012 pressure and density, their prescribed velocity
+/// in the continuity equation and their extrapolated velocity (wvx, wvy) in the viscous term.
+/// Only non-wall particles are updated. Each i sums over its own neighbours (a gather, no
+/// atomics), so results do not depend on the thread count.
+#include <array>
+#include <vector>
+
+#include "core/particles.hpp"
+#include "neighbor/cell_list.hpp"
+#include "sph/eos.hpp"
+#include "sph/kernel.hpp"
+#include "sph/repulsion_monaghan1994.hpp"
+
+namespace rbcsph::sph {
+
+/// Per-phase material constants, indexed by Phase.
+struct PhaseTable {
+    std::array<Real, kPhaseCount> rho0{};  ///< reference density (kg/m^3)
+    std::array<Real, kPhaseCount> mu{};    ///< dynamic viscosity (Pa s)
+};
+
+struct FluidParams {
+    Real h = 0;            ///< smoothing length (m); support 2h
+    Eos eos{};
+    PhaseTable phases{};
+    Real etaFactor = 0.01; ///< eta^2 = etaFactor h^2 in the viscous denominator (Morris 1997)
+    RepulsionMonaghan1994 repulsion{};
+    /// repulsionPairs[a][b]: particle of phase a is pushed away from particles of phase b.
+    std::array<std::array<bool, kPhaseCount>, kPhaseCount> repulsionPairs{};
+};
+
+class FluidForces {
+public:
+    explicit FluidForces(FluidParams params) : params_(params), kernel_(params.h) {}
+
+    const FluidParams& params() const noexcept { return params_; }
+    const CubicSpline2D& kernel() const noexcept { return kernel_; }
+
+    /// p from the EOS for every non-wall particle.
+    void computePressure(ParticleSet& ps) const;
+    /// Overwrite drho, ax, ay of every non-wall particle with the pair sums (walls: zero).
+    /// Precondition: pressures are current, the cell list was built on the current positions
+    /// with cutoff >= 2h.
+    void computeRates(ParticleSet& ps, const neighbor::CellList& cells);
+
+private:
+    FluidParams params_;
+    CubicSpline2D kernel_;
+    std::vector<Real> pOverRho2_, invRho_, mu_;
+};
+
+}  // namespace rbcsph::sph
