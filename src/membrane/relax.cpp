@@ -224,6 +224,17 @@ RelaxResult relaxDynamics(std::vector<Vec2> start, const MembraneParams& params,
     return res;
 }
 
+Real settlingTime(std::span<const EnergySample> history, Real fraction) noexcept {
+    if (history.empty()) return 0;
+    const Real end = history.back().energies.total();
+    Real t = history.back().at;
+    for (std::size_t k = history.size(); k-- > 0;) {
+        if (std::abs(history[k].energies.total() - end) > fraction * std::abs(end)) break;
+        t = history[k].at;
+    }
+    return t;
+}
+
 MinimumCheck checkMinimum(std::span<const Vec2> ring, const MembraneParams& params,
                           Real amplitude, std::uint64_t seed, const MinimiseOptions& options) {
     MinimumCheck c;

@@ -92,6 +92,11 @@ struct DynamicsOptions {
 RelaxResult relaxDynamics(std::vector<Vec2> start, const MembraneParams& params,
                           const DynamicsOptions& options, Real finalForceTolerance = 1e-6);
 
+/// The first sample time after which the total energy stays within `fraction` of its final
+/// value, |E(t) - E_end| <= fraction * |E_end| for all later samples (s or iterations). The
+/// paper's "after about 0.15 s the energy does not change" (section 2.1, Figure 3).
+Real settlingTime(std::span<const EnergySample> history, Real fraction) noexcept;
+
 /// Evidence that a relaxed ring is a minimum and not a saddle: re-minimise after a random
 /// displacement of every coordinate and compare the energies.
 struct MinimumCheck {
