@@ -2,9 +2,20 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+
+namespace {
+/// The error contract is one line on stderr: a message that still holds a line break (from a
+/// file name, say) is flattened here, the last place before it is printed.
+std::string oneLine(std::string s) {
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    return s;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace rbcsph;
@@ -30,13 +41,13 @@ int main(int argc, char** argv) {
     try {
         return action ? action() : kExitUserError;
     } catch (const UserError& e) {
-        std::fprintf(stderr, "rbcsph: error: %s\n", e.what());
+        std::fprintf(stderr, "rbcsph: error: %s\n", oneLine(e.what()).c_str());
         return kExitUserError;
     } catch (const InstabilityError& e) {
-        std::fprintf(stderr, "rbcsph: unstable run: %s\n", e.what());
+        std::fprintf(stderr, "rbcsph: unstable run: %s\n", oneLine(e.what()).c_str());
         return kExitInstability;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "rbcsph: internal error: %s\n", e.what());
+        std::fprintf(stderr, "rbcsph: internal error: %s\n", oneLine(e.what()).c_str());
         return kExitInternal;
     }
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
@@ -22,12 +23,34 @@ std::string formatReal(Real v) {
     return os.str();
 }
 
-/// Text of a node for messages.
+/// `s` made fit for a one-line message: control characters escaped (a value or key may hold a
+/// newline), text longer than `kMax` characters cut (values only; names are kept whole).
+std::string oneLine(std::string_view s, std::size_t kMax = std::string::npos) {
+    std::string out;
+    for (const char ch : s) {
+        if (out.size() >= kMax) {
+            out += "...";
+            break;
+        }
+        const auto c = static_cast<unsigned char>(ch);
+        if (c == '\n') out += "\\n";
+        else if (c == '\t') out += "\\t";
+        else if (c < 0x20 || c == 0x7f) {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\x%02x", c);
+            out += b;
+        } else out += ch;
+    }
+    return out;
+}
+
+/// Text of a node for messages (one line).
 std::string nodeText(const toml::node& n) {
-    if (auto s = n.value<std::string>(); s && n.is_string()) return '"' + *s + '"';
+    constexpr std::size_t kMaxValue = 80;
+    if (auto s = n.value<std::string>(); s && n.is_string()) return oneLine('"' + *s + '"', kMaxValue);
     std::ostringstream os;
     n.visit([&os](const auto& v) { os << v; });
-    return os.str();
+    return oneLine(os.str(), kMaxValue);
 }
 
 std::string nodeType(const toml::node& n) {
@@ -54,11 +77,24 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
     return prev[b.size()];
 }
 
-/// Collect every leaf key "a.b.c" of a table.
+/// A key segment that a dotted path can address: bare TOML key characters only. Any other key
+/// (empty, or holding a dot, quote, bracket, space, ...) cannot be what a getter asked for.
+bool isBareKey(std::string_view k) {
+    if (k.empty()) return false;
+    return std::all_of(k.begin(), k.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    });
+}
+
+/// Collect every leaf key "a.b.c" of a table, and every empty table (a section with no keys is
+/// a leaf too, so that a misspelt empty section is not ignored). A segment that is not a bare
+/// key is written quoted, so it can never equal a key that a getter used.
 void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
     for (const auto& [k, v] : t) {
-        std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-        if (const auto* sub = v.as_table())
+        const std::string seg = isBareKey(k.str()) ? std::string(k.str()) : '"' + std::string(k.str()) + '"';
+        std::string key = prefix.empty() ? seg : prefix + "." + seg;
+        const auto* sub = v.as_table();
+        if (sub && !sub->empty())
             collectLeaves(*sub, key, out);
         else
             out.push_back(key);
@@ -97,7 +133,7 @@ struct Config::Impl {
         return input.at_path(key).node();
     }
     [[noreturn]] void fail(std::string_view key, const std::string& value, std::string_view msg) const {
-        std::string s = source + ": " + std::string(key);
+        std::string s = oneLine(source) + ": " + oneLine(key);
         if (!value.empty()) s += " = " + value;
         s += ": " + std::string(msg);
         throw UserError(s);
@@ -132,39 +168,55 @@ Config Config::fromString(std::string_view text, std::string sourceName) {
         impl->input = toml::parse(text, impl->source);
     } catch (const toml::parse_error& e) {
         std::ostringstream os;
-        os << impl->source << ":" << e.source().begin.line << ": invalid TOML: " << e.description();
+        os << oneLine(impl->source) << ":" << e.source().begin.line << ": invalid TOML: " << oneLine(e.description());
         throw UserError(os.str());
     }
     return Config(std::move(impl));
 }
 
 Config Config::fromFile(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        throw UserError(oneLine(file.string()) + ": is a directory, expected a case file (TOML)");
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw UserError(file.string() + ": cannot open case file (missing or unreadable)");
+    if (!in) throw UserError(oneLine(file.string()) + ": cannot open case file (missing or unreadable)");
     std::ostringstream ss;
     ss << in.rdbuf();
     const std::string text = ss.str();
     if (text.find('\0') != std::string::npos)
-        throw UserError(file.string() + ": invalid TOML: file contains a NUL byte");
+        throw UserError(oneLine(file.string()) + ": invalid TOML: file contains a NUL byte");
     return fromString(text, file.string());
 }
 
 void Config::applyOverride(std::string_view assignment) {
+    const std::string shown = "--set " + oneLine(assignment, 120);
     const auto eq = assignment.find('=');
-    if (eq == std::string_view::npos || eq == 0)
-        throw UserError("--set " + std::string(assignment) + ": expected section.key=value");
+    if (eq == std::string_view::npos || eq == 0) throw UserError(shown + ": expected section.key=value");
     std::string key(assignment.substr(0, eq));
     std::string value(assignment.substr(eq + 1));
     key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }),
               key.end());
-    if (key.find('.') == std::string::npos)
-        throw UserError("--set " + std::string(assignment) + ": expected section.key=value");
+    if (key.find('.') == std::string::npos) throw UserError(shown + ": expected section.key=value");
+    // Every segment must be a bare key: "a..b", ".a" or "a." address nothing a getter reads.
+    for (std::size_t start = 0;;) {
+        const std::size_t dot = key.find('.', start);
+        const std::string seg = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (!isBareKey(seg))
+            throw UserError(shown + ": expected section.key=value with keys of letters, digits, _ and -");
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    if (std::any_of(value.begin(), value.end(), [](unsigned char c) { return c < 0x20 && c != '\t'; }))
+        throw UserError(shown + ": the value must not contain control characters");
     toml::table parsed;
     try {
         parsed = toml::parse("v = " + value);
     } catch (const toml::parse_error&) {
+        // A bare word: take it as a string, without the spaces around it.
+        const auto first = value.find_first_not_of(" \t");
+        const auto last = value.find_last_not_of(" \t");
         parsed = toml::table{};
-        parsed.insert("v", value);  // a bare word: take it as a string
+        parsed.insert("v", first == std::string::npos ? std::string() : value.substr(first, last - first + 1));
     }
     toml::table* t = &impl_->input;
     std::string k = key;
@@ -174,7 +226,7 @@ void Config::applyOverride(std::string_view assignment) {
         auto it = t->find(head);
         if (it == t->end()) t->insert_or_assign(head, toml::table{});
         else if (!it->second.is_table())
-            throw UserError("--set " + std::string(assignment) + ": " + head + " is not a table");
+            throw UserError(shown + ": " + head + " is not a table");
         t = (*t)[head].as_table();
         k = k.substr(pos + 1);
     }
@@ -261,7 +313,7 @@ std::string Config::string(std::string_view key, std::string def, const std::vec
         v = *n->value<std::string>();
     }
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end())
-        impl_->fail(key, '"' + v + '"', "expected one of " + joinQuoted(allowed));
+        impl_->fail(key, oneLine('"' + v + '"', 80), "expected one of " + joinQuoted(allowed));
     impl_->record(key, v);
     return v;
 }
@@ -281,7 +333,7 @@ std::vector<std::string> Config::stringList(std::string_view key, std::vector<st
     }
     for (const auto& s : v)
         if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
-            impl_->fail(key, '"' + s + '"', "expected each of " + joinQuoted(allowed));
+            impl_->fail(key, oneLine('"' + s + '"', 80), "expected each of " + joinQuoted(allowed));
     toml::array out;
     for (const auto& s : v) out.push_back(s);
     impl_->record(key, out);
@@ -293,6 +345,9 @@ void Config::finish() const {
     collectLeaves(impl_->input, "", leaves);
     for (const auto& k : leaves) {
         if (impl_->used.count(k)) continue;
+        // An empty section is fine when the run read keys in it (all of them defaulted).
+        const auto under = impl_->used.lower_bound(k + ".");
+        if (under != impl_->used.end() && under->rfind(k + ".", 0) == 0) continue;
         std::string best;
         std::size_t bestD = 4;
         for (const auto& u : impl_->used) {
