@@ -11,7 +11,7 @@ void updateWallsAdami2012(ParticleSet& ps, const neighbor::CellList& cells, cons
     const Real rho0w = fluid.params().phases.rho0[static_cast<std::size_t>(Phase::Wall)];
     const Real* x = ps.x.data();
     const Real* y = ps.y.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t w = 0; w < n; ++w) {
         if (ps.phase[w] != wall) continue;
         Real sw = 0, svx = 0, svy = 0, sp = 0;

@@ -1,6 +1,7 @@
 #pragma once
 /// \file Basic numeric types: Real (SI double) and the 2D vector Vec2.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace rbcsph {
@@ -37,4 +38,10 @@ inline Real norm(Vec2 a) noexcept { return std::sqrt(norm2(a)); }
 /// a rotated by +90 degrees.
 constexpr Vec2 perp(Vec2 a) noexcept { return {-a.y, a.x}; }
 
+}  // namespace rbcsph
+
+namespace rbcsph {
+/// Loops over fewer particles than this run serially: OpenMP's fork/join costs more than the
+/// work, and stalls badly when the machine is busy (measured: 40x slower at 500 particles).
+inline constexpr std::size_t kParallelMinParticles = 4096;
 }  // namespace rbcsph

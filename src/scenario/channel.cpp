@@ -54,6 +54,9 @@ ChannelCase parseChannelCase(io::Config& cfg) {
     if (count > static_cast<double>(c.maxParticles))
         cfg.fail("fluid.spacing", "would need " + std::to_string(static_cast<long long>(count)) +
                                       " particles, more than limits.max_particles");
+    if (!c.soundSpeed && c.bodyForce == 0 && c.bottomVelocity == 0 && c.topVelocity == 0)
+        cfg.fail("fluid.sound_speed", "\"auto\" needs a flow scale (drive.body_force or a wall velocity); give a "
+                                      "number in m/s");
     if (c.outputInterval > c.endTime) cfg.fail("output.interval", "must not exceed time.end");
     if (c.dt && *c.dt > c.endTime) cfg.fail("time.dt", "must not exceed time.end");
     return c;

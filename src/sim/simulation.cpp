@@ -79,7 +79,7 @@ void Simulation::computeForces() {
         fluid_.computeRates(ps_, cells_);
         const std::size_t n = ps_.size();
         const auto& g = params_.bodyForce;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
         for (std::size_t i = 0; i < n; ++i) {
             const Vec2 gi = g[static_cast<std::size_t>(ps_.phase[i])];
             if (ps_.phase[i] != static_cast<std::int32_t>(Phase::Wall)) {
@@ -101,7 +101,7 @@ void Simulation::checkGuards() const {
     // First offending particle (smallest index) for a deterministic message.
     std::size_t bad = n;
     int kind = 0;
-#pragma omp parallel for schedule(static) reduction(min : bad)
+#pragma omp parallel for schedule(static) reduction(min : bad) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const bool finite = std::isfinite(ps_.x[i]) && std::isfinite(ps_.y[i]) && std::isfinite(ps_.vx[i]) &&
                             std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&

@@ -7,7 +7,7 @@ namespace rbcsph::sph {
 void FluidForces::computePressure(ParticleSet& ps) const {
     const std::size_t n = ps.size();
     const Eos eos = params_.eos;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const auto ph = static_cast<std::size_t>(ps.phase[i]);
         if (ph != static_cast<std::size_t>(Phase::Wall)) ps.p[i] = eos.pressure(ps.rho[i], params_.phases.rho0[ph]);
@@ -21,7 +21,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
     invRho_.resize(n);
     mu_.resize(n);
     // Once per particle: p/rho^2, 1/rho, mu (STYLE: EOS and 1/rho once per particle).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const Real ir = 1.0 / ps.rho[i];
         invRho_[i] = ir;
@@ -42,7 +42,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
     const RepulsionMonaghan1994 rep = params_.repulsion;
     const auto pairs = params_.repulsionPairs;
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         if (phase[i] == wall) { ps.drho[i] = 0; ps.ax[i] = 0; ps.ay[i] = 0; continue; }
         const Real vxi = vx[i], vyi = vy[i];
