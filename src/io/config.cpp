@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -16,11 +17,14 @@ namespace rbcsph::io {
 
 namespace {
 
+/// The shortest of %.15g, %.16g, %.17g that reads back as `v` (0.9, not 0.90000000000000002).
 std::string formatReal(Real v) {
-    std::ostringstream os;
-    os.precision(17);
-    os << v;
-    return os.str();
+    char b[40];
+    for (int digits = 15; digits <= 17; ++digits) {
+        std::snprintf(b, sizeof b, "%.*g", digits, v);
+        if (std::strtod(b, nullptr) == v) break;
+    }
+    return b;
 }
 
 /// `s` made fit for a one-line message: control characters escaped (a value or key may hold a
@@ -48,6 +52,14 @@ std::string oneLine(std::string_view s, std::size_t kMax = std::string::npos) {
 std::string nodeText(const toml::node& n) {
     constexpr std::size_t kMaxValue = 80;
     if (auto s = n.value<std::string>(); s && n.is_string()) return oneLine('"' + *s + '"', kMaxValue);
+    if (n.is_floating_point()) {
+        const double v = *n.value<double>();
+        if (std::isnan(v)) return "nan";
+        if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+        std::string t = formatReal(v);
+        if (t.find_first_of(".e") == std::string::npos) t += ".0";  // keep it a TOML float
+        return t;
+    }
     std::ostringstream os;
     n.visit([&os](const auto& v) { os << v; });
     return oneLine(os.str(), kMaxValue);

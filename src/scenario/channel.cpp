@@ -1,6 +1,9 @@
 #include "scenario/channel.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
 
 #include "analysis/analytic.hpp"
 #include "core/error.hpp"
@@ -8,9 +11,25 @@
 namespace rbcsph::scenario {
 
 namespace {
-/// n such that n * spacing == extent (to 1e-6 relative), else UserError on `key`.
-int latticeCount(const io::Config& cfg, const char* key, Real extent, Real spacing) {
+/// Peak resident memory per particle of a channel run, bytes: measured 145 B (no frames) and
+/// 215 B (with frames: the ASCII VTU text is built in memory) as the slope of peak RSS against
+/// particle count from 4e4 to 6.4e5 particles; rounded up for the neighbour cells' growth.
+constexpr double kBytesPerParticle = 256.0;
+
+/// A count or size for a message: "%.4g" (std::to_string(1e300) would print 301 digits).
+std::string shortNumber(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return b;
+}
+
+/// n such that n * spacing == extent (to 1e-6 relative), else UserError on `key`. A count
+/// beyond `maxCount` is refused before it is converted to int (it could overflow).
+int latticeCount(const io::Config& cfg, const char* key, Real extent, Real spacing, long long maxCount) {
     const Real n = extent / spacing;
+    if (!(n <= static_cast<Real>(maxCount)))
+        cfg.fail(key, "would need " + shortNumber(n) + " particles along it at fluid.spacing, more than "
+                      "limits.max_particles = " + std::to_string(maxCount));
     const Real r = std::round(n);
     if (r < 1 || std::fabs(n - r) > 1e-6 * r)
         cfg.fail(key, "must be a whole multiple of fluid.spacing (" + std::to_string(spacing) + " m)");
@@ -40,11 +59,14 @@ ChannelCase parseChannelCase(io::Config& cfg) {
     c.outputInterval = cfg.real("output.interval", c.endTime / 10, Bounds::positive());
     c.writeFrames = cfg.boolean("output.frames", true);
     c.maxParticles = cfg.integer("limits.max_particles", 20'000'000, 1, 2'000'000'000);
+    c.maxMemoryBytes = cfg.integer("limits.max_memory_bytes", c.maxMemoryBytes, 1, std::int64_t{1} << 50);
+    c.maxSteps = cfg.integer("limits.max_steps", c.maxSteps, 1, 1'000'000'000'000'000);
+    c.maxFrames = cfg.integer("limits.max_frames", c.maxFrames, 1, 1'000'000'000);
 
     // Cross-key checks (each names the key at fault).
     if (c.spacing >= c.width) cfg.fail("fluid.spacing", "must be smaller than domain.width");
-    const int across = latticeCount(cfg, "domain.width", c.width, c.spacing);
-    const int along = latticeCount(cfg, "domain.length", c.length, c.spacing);
+    const int across = latticeCount(cfg, "domain.width", c.width, c.spacing, c.maxParticles);
+    const int along = latticeCount(cfg, "domain.length", c.length, c.spacing, c.maxParticles);
     const Real support = 2.0 * c.hOverDx * c.spacing;
     if (c.length < 3.0 * support)
         cfg.fail("domain.length", "must be at least 3 kernel supports (3 * 2 * h = " + std::to_string(3 * support) +
@@ -53,13 +75,33 @@ ChannelCase parseChannelCase(io::Config& cfg) {
     const double count = static_cast<double>(along) * (across + 2.0 * layers);
     if (count > static_cast<double>(c.maxParticles))
         cfg.fail("fluid.spacing", "would need " + std::to_string(static_cast<long long>(count)) +
-                                      " particles, more than limits.max_particles");
+                                      " particles, more than limits.max_particles = " +
+                                      std::to_string(c.maxParticles));
+    // Memory is estimated before anything is allocated.
+    const double bytes = count * kBytesPerParticle;
+    if (bytes > static_cast<double>(c.maxMemoryBytes))
+        cfg.fail("fluid.spacing", "would need " + std::to_string(static_cast<long long>(count)) + " particles, about " +
+                                      std::to_string(static_cast<long long>(std::ceil(bytes / (1 << 20)))) +
+                                      " MiB of memory, more than limits.max_memory_bytes = " +
+                                      std::to_string(c.maxMemoryBytes));
     if (!c.soundSpeed && c.bodyForce == 0 && c.bottomVelocity == 0 && c.topVelocity == 0)
         cfg.fail("fluid.sound_speed", "\"auto\" needs a flow scale (drive.body_force or a wall velocity); give a "
                                       "number in m/s");
     if (c.outputInterval > c.endTime) cfg.fail("output.interval", "must not exceed time.end");
     if (c.dt && *c.dt > c.endTime) cfg.fail("time.dt", "must not exceed time.end");
+    if (c.endTime / c.outputInterval > static_cast<double>(c.maxFrames))
+        cfg.fail("output.interval", "would write " + shortNumber(c.endTime / c.outputInterval) +
+                                        " frames, more than limits.max_frames = " + std::to_string(c.maxFrames));
+    if (c.dt) checkStepCount(cfg, c, *c.dt);
     return c;
+}
+
+void checkStepCount(const io::Config& cfg, const ChannelCase& c, Real dt) {
+    const double steps = c.endTime / dt;
+    if (!(steps <= static_cast<double>(c.maxSteps)))
+        cfg.fail(c.dt ? "time.dt" : "time.end",
+                 "would need " + shortNumber(steps) + " time steps" + (c.dt ? "" : " (dt = auto)") +
+                     ", more than limits.max_steps = " + std::to_string(c.maxSteps));
 }
 
 BuiltChannel buildChannel(const ChannelCase& c) {

@@ -32,10 +32,17 @@ struct ChannelCase {
     Real outputInterval = 0;     ///< output.interval (s)
     bool writeFrames = true;     ///< output.frames: write VTU frames
     long long maxParticles = 20'000'000;  ///< limits.max_particles (refused beyond)
+    long long maxMemoryBytes = 8LL << 30;  ///< limits.max_memory_bytes: estimated peak memory refused beyond (B)
+    long long maxSteps = 1'000'000'000;    ///< limits.max_steps: time steps refused beyond
+    long long maxFrames = 100'000;         ///< limits.max_frames: output frames refused beyond
 };
 
 /// Read and validate every key (no file is touched). Throws UserError.
 ChannelCase parseChannelCase(io::Config& cfg);
+
+/// UserError if end / dt exceeds limits.max_steps (done in parseChannelCase for a given dt; call
+/// it with the chosen dt when dt = "auto", before touching the file system).
+void checkStepCount(const io::Config& cfg, const ChannelCase& c, Real dt);
 
 struct BuiltChannel {
     sim::SimulationParams params;

@@ -27,6 +27,7 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
     const ChannelCase c = parseChannelCase(cfg);
     cfg.finish();
     BuiltChannel b = buildChannel(c);
+    checkStepCount(cfg, c, b.params.dt);
 
     // Everything is validated: only now touch the file system.
     io::prepareOutputDir(opt.out, opt.overwrite);
