@@ -63,6 +63,10 @@ ChannelCase parseChannelCase(io::Config& cfg) {
     c.maxSteps = cfg.integer("limits.max_steps", c.maxSteps, 1, 1'000'000'000'000'000);
     c.maxFrames = cfg.integer("limits.max_frames", c.maxFrames, 1, 1'000'000'000);
 
+    // Unknown keys before the cross-key checks: a misspelt key (its default taken instead) is the
+    // likelier cause of a failed check, so it is the one to report.
+    cfg.finish();
+
     // Cross-key checks (each names the key at fault).
     if (c.spacing >= c.width) cfg.fail("fluid.spacing", "must be smaller than domain.width");
     const int across = latticeCount(cfg, "domain.width", c.width, c.spacing, c.maxParticles);

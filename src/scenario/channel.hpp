@@ -37,7 +37,9 @@ struct ChannelCase {
     long long maxFrames = 100'000;         ///< limits.max_frames: output frames refused beyond
 };
 
-/// Read and validate every key (no file is touched). Throws UserError.
+/// Read and validate every key (no file is touched); keys read before this call (e.g. case.kind)
+/// count as used, and any other key is refused (cfg.finish()) before the cross-key checks.
+/// Throws UserError.
 ChannelCase parseChannelCase(io::Config& cfg);
 
 /// UserError if end / dt exceeds limits.max_steps (done in parseChannelCase for a given dt; call

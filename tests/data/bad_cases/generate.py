@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+"""Writes the hostile-input corpus: one malformed channel case per file, and expected.tsv.
+
+Each case is the valid base case below with one fault. expected.tsv lists, for each file, the
+exit code (always 2: bad input) and a substring that the one-line error message must contain
+(the key at fault, or "invalid TOML"). tests/unit/test_bad_input.cpp runs `rbcsph run` on each.
+The files are committed; rerun this script (from any directory) after changing a case.
+"""
+import random
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+BASE = """\
+[case]
+kind = "channel"
+
+[domain]
+length = 2.5e-4
+width = 1.0e-3
+
+[fluid]
+spacing = 2.5e-5
+density = 1000.0
+viscosity = 1.0e-3
+sound_speed = "auto"
+eos = "linear"
+
+[sph]
+h_over_dx = 1.3
+
+[drive]
+body_force = 2.0e-4
+
+[walls]
+bottom_velocity = 0.0
+top_velocity = 0.0
+
+[time]
+end = 0.9
+dt = "auto"
+
+[output]
+interval = 0.0225
+"""
+
+
+def sub(old, new, text=BASE):
+    """The base with the first line starting with `old` replaced by `new` (must exist)."""
+    lines = text.splitlines(keepends=True)
+    for i, line in enumerate(lines):
+        if line.startswith(old):
+            lines[i] = new + "\n"
+            return "".join(lines)
+    raise KeyError(old)
+
+
+def add(section, line, text=BASE):
+    """The base with `line` added at the end of `[section]` (created at the end if missing)."""
+    head = f"[{section}]\n"
+    if head not in text:
+        return text + f"\n{head}{line}\n"
+    start = text.index(head) + len(head)
+    nxt = text.find("\n[", start)
+    nxt = len(text) if nxt < 0 else nxt + 1
+    return text[:nxt].rstrip("\n") + f"\n{line}\n\n" + text[nxt:].lstrip("\n")
+
+
+def drop(prefix, text=BASE):
+    return "".join(l for l in text.splitlines(keepends=True) if not l.startswith(prefix))
+
+
+rng = random.Random(20261214)
+garbage = bytes(rng.randrange(256) for _ in range(4096))
+garbage_no_nul = bytes(b if b else 1 for b in garbage)
+invalid_utf8 = sub('eos = ', 'eos = "lin\\u00e9ar"').encode().replace(b"\\u00e9", b"\xc3\x28")
+
+# (file, contents, substring of the message, what the fault is)
+CASES = [
+    # --- TOML syntax -------------------------------------------------------------------------
+    ("syntax_missing_value", sub("length =", "length ="), "invalid TOML", "key with no value"),
+    ("syntax_unclosed_table", sub("[domain]", "[domain"), "invalid TOML", "table header not closed"),
+    ("syntax_unclosed_string", sub("eos =", 'eos = "linear'), "invalid TOML", "string not closed"),
+    ("syntax_duplicate_key", add("domain", "width = 2.0e-3"), "invalid TOML", "key given twice"),
+    ("syntax_duplicate_table", BASE + "\n[fluid]\ndensity = 1.0\n", "invalid TOML", "table given twice"),
+    ("syntax_bare_word", sub("eos =", "eos = linear"), "invalid TOML", "string without quotes"),
+    ("syntax_integer_overflow", add("limits", "max_particles = 99999999999999999999"), "invalid TOML",
+     "integer beyond 64 bits"),
+    ("syntax_leading_zero", sub("density =", "density = 01000.0"), "invalid TOML", "number with a leading zero"),
+    ("syntax_key_without_equals", sub("density =", "density 1000.0"), "invalid TOML", "no '='"),
+    ("syntax_unclosed_array", add("fluid", "extra = [1, 2"), "invalid TOML", "array not closed"),
+    ("syntax_python_style", sub("length =", "length: 2.5e-4"), "invalid TOML", "YAML/Python syntax"),
+    ("syntax_deep_nesting", add("fluid", "deep = " + "[" * 2000 + "]" * 2000), "invalid TOML",
+     "arrays nested 2000 deep"),
+    ("binary_garbage", garbage, "invalid TOML", "4 kB of random bytes (with NUL)"),
+    ("binary_garbage_no_nul", garbage_no_nul, "invalid TOML", "4 kB of random bytes, no NUL"),
+    ("binary_invalid_utf8", invalid_utf8, "invalid TOML", "invalid UTF-8 in a string"),
+    ("binary_nul_in_comment", BASE.encode() + b"# trailing \x00 comment\n", "NUL", "NUL byte"),
+    # --- empty or incomplete -----------------------------------------------------------------
+    ("empty", "", "domain.length", "empty file"),
+    ("comment_only", "# nothing but a comment\n", "domain.length", "no keys at all"),
+    ("missing_width", drop("width ="), "domain.width", "required key missing"),
+    ("missing_spacing", drop("spacing ="), "fluid.spacing", "required key missing"),
+    ("missing_end", drop("end ="), "time.end", "required key missing"),
+    # --- wrong types -------------------------------------------------------------------------
+    ("type_length_string", sub("length =", 'length = "2.5e-4"'), "domain.length", "number as a string"),
+    ("type_width_bool", sub("width =", "width = true"), "domain.width", "boolean for a length"),
+    ("type_spacing_array", sub("spacing =", "spacing = [2.5e-5]"), "fluid.spacing", "array for a number"),
+    ("type_density_table", sub("density =", "density = { value = 1000.0 }"), "fluid.density",
+     "inline table for a number"),
+    ("type_eos_number", sub("eos =", "eos = 1"), "fluid.eos", "integer option code for a name"),
+    ("type_frames_integer", add("output", "frames = 1"), "output.frames", "1 for true"),
+    ("type_dt_date", sub("dt =", "dt = 1979-05-27"), "time.dt", "a date for a time step"),
+    ("type_sound_speed_word", sub("sound_speed =", 'sound_speed = "fast"'), "fluid.sound_speed",
+     "a string other than auto"),
+    ("type_kind_number", sub("kind =", "kind = 3"), "case.kind", "integer for the case kind"),
+    ("type_max_particles_fraction", add("limits", "max_particles = 1.5"), "limits.max_particles",
+     "fraction for a count"),
+    ("type_domain_not_table", drop("length =", drop("width =", drop("[domain]"))).replace(
+        "[case]", "domain = 5\n\n[case]"), "domain.length", "a number where a section belongs"),
+    ("type_array_of_tables", sub("[fluid]", "[[fluid]]"), "fluid.spacing", "array of tables for a section"),
+    ("type_h_over_dx_auto", sub("h_over_dx =", 'h_over_dx = "auto"'), "sph.h_over_dx", "auto where none exists"),
+    # --- NaN and infinity --------------------------------------------------------------------
+    ("nan_spacing", sub("spacing =", "spacing = nan"), "fluid.spacing", "NaN"),
+    ("inf_length", sub("length =", "length = inf"), "domain.length", "+inf"),
+    ("neg_inf_body_force", sub("body_force =", "body_force = -inf"), "drive.body_force", "-inf"),
+    ("nan_viscosity", sub("viscosity =", "viscosity = -nan"), "fluid.viscosity", "-NaN"),
+    ("inf_end", sub("end =", "end = +inf"), "time.end", "+inf end time"),
+    ("nan_wall_velocity", sub("top_velocity =", "top_velocity = nan"), "walls.top_velocity", "NaN velocity"),
+    ("huge_body_force", sub("body_force =", "body_force = 1.0e308"), "limits.max_steps",
+     "finite but absurd force: auto dt underflows"),
+    # --- negative or zero --------------------------------------------------------------------
+    ("zero_length", sub("length =", "length = 0.0"), "domain.length", "zero length"),
+    ("negative_width", sub("width =", "width = -1.0e-3"), "domain.width", "negative width"),
+    ("zero_spacing", sub("spacing =", "spacing = 0"), "fluid.spacing", "zero spacing"),
+    ("negative_density", sub("density =", "density = -1000.0"), "fluid.density", "negative density"),
+    ("zero_viscosity", sub("viscosity =", "viscosity = 0.0"), "fluid.viscosity", "inviscid"),
+    ("negative_sound_speed", sub("sound_speed =", "sound_speed = -1.0"), "fluid.sound_speed", "negative c"),
+    ("zero_end", sub("end =", "end = 0.0"), "time.end", "zero duration"),
+    ("negative_dt", sub("dt =", "dt = -1.0e-6"), "time.dt", "negative step"),
+    ("zero_interval", sub("interval =", "interval = 0.0"), "output.interval", "zero output interval"),
+    ("negative_repulsion", add("walls", "repulsion = -1.0"), "walls.repulsion", "negative repulsion"),
+    ("negative_background_pressure", add("fluid", "background_pressure = -5.0"), "fluid.background_pressure",
+     "negative background pressure"),
+    ("zero_safety", add("time", "safety = 0.0"), "time.safety", "zero safety factor"),
+    ("safety_above_one", add("time", "safety = 1.5"), "time.safety", "safety factor above 1"),
+    # --- geometry ----------------------------------------------------------------------------
+    ("spacing_larger_than_width", sub("spacing =", "spacing = 2.0e-3"), "fluid.spacing", "dx > width"),
+    ("spacing_larger_than_length", sub("spacing =", "spacing = 5.0e-4"), "domain.length", "dx > length"),
+    ("width_not_multiple", sub("width =", "width = 1.01e-3"), "domain.width", "width / dx = 40.4"),
+    ("length_not_multiple", sub("length =", "length = 2.6e-4"), "domain.length", "length / dx = 10.4"),
+    ("length_below_kernel", sub("length =", "length = 5.0e-5"), "domain.length", "2 particles along x"),
+    # --- sizes beyond the limits -------------------------------------------------------------
+    ("huge_particle_count", sub("spacing =", "spacing = 1.0e-9"), "limits.max_particles", "2.5e11 particles"),
+    ("huge_count_beyond_int", sub("length =", "length = 1.0e3", sub("spacing =", "spacing = 1.0e-9")),
+     "limits.max_particles", "1e12 particles along x (beyond a 32-bit int)"),
+    ("huge_memory", add("limits", "max_particles = 2000000000", sub("spacing =", "spacing = 6.25e-8")),
+     "limits.max_memory_bytes", "6.4e7 particles: allowed by count, about 16 GB of memory"),
+    ("memory_limit_tiny", add("limits", "max_memory_bytes = 1000"), "limits.max_memory_bytes",
+     "a memory limit below the case's needs"),
+    ("max_particles_zero", add("limits", "max_particles = 0"), "limits.max_particles", "limit of zero"),
+    ("max_particles_negative", add("limits", "max_particles = -5"), "limits.max_particles", "negative limit"),
+    ("too_many_steps", sub("dt =", "dt = 1.0e-20"), "limits.max_steps", "9e19 steps"),
+    ("too_many_frames", sub("interval =", "interval = 1.0e-12"), "limits.max_frames", "9e11 frames"),
+    ("auto_dt_too_many_steps", sub("sound_speed =", "sound_speed = 1.0e15"), "limits.max_steps",
+     "c so large that the auto CFL step needs >1e9 steps"),
+    # --- out-of-range values -----------------------------------------------------------------
+    ("h_over_dx_low", sub("h_over_dx =", "h_over_dx = 0.5"), "sph.h_over_dx", "h below dx"),
+    ("h_over_dx_high", sub("h_over_dx =", "h_over_dx = 3"), "sph.h_over_dx", "h above 2 dx"),
+    # --- bad names ---------------------------------------------------------------------------
+    ("bad_eos", sub("eos =", 'eos = "tiat"'), "fluid.eos", "misspelt equation of state"),
+    ("bad_eos_case", sub("eos =", 'eos = "Linear"'), "fluid.eos", "names are case-sensitive"),
+    ("bad_kind", sub("kind =", 'kind = "chanel"'), "case.kind", "misspelt case kind"),
+    # --- time --------------------------------------------------------------------------------
+    ("dt_larger_than_end", sub("dt =", "dt = 1.0"), "time.dt", "dt > end"),
+    ("interval_larger_than_end", sub("interval =", "interval = 2.0"), "output.interval", "interval > end"),
+    ("auto_sound_speed_without_flow", sub("body_force =", "body_force = 0.0"), "fluid.sound_speed",
+     "auto c with no flow scale"),
+    # --- unknown keys ------------------------------------------------------------------------
+    ("unknown_key_misspelt", sub("viscosity =", "viscosty = 1.0e-3"), "fluid.viscosty", "misspelt key"),
+    ("unknown_section_misspelt", sub("[drive]", "[drvie]"), "drvie.body_force", "misspelt section"),
+    ("unknown_top_level_key", "title = \"x\"\n" + BASE, "title", "key outside any section"),
+    ("unknown_empty_section", BASE + "\n[walss]\n", "walss", "misspelt empty section"),
+    ("unknown_quoted_dotted_key", '"fluid.spacing" = 2.5e-5\n' + BASE, "unknown key",
+     "a top-level key whose name holds a dot"),
+    ("unknown_key_with_newline", '"a\\nb" = 1\n' + BASE, "unknown key", "key holding a newline"),
+    ("unknown_key_case", sub("spacing =", "Spacing = 2.5e-5\nspacing = 2.5e-5"), "fluid.Spacing",
+     "keys are case-sensitive"),
+    ("unknown_nested_table", add("fluid", "[fluid.extra]\nx = 1"), "fluid.extra.x", "a sub-table"),
+    ("unknown_deep_dotted_key", ".".join(f"k{i}" for i in range(300)) + " = 1\n" + BASE, "unknown key",
+     "a key 300 tables deep"),
+    # --- values that must not break the one-line message ------------------------------------
+    ("multiline_string_value", sub("eos =", 'eos = """lin\near"""'), "fluid.eos", "a value with a newline"),
+    ("long_string_value", sub("eos =", 'eos = "' + "x" * 100000 + '"'), "fluid.eos", "a 100 kB value"),
+]
+
+
+def main():
+    for old in HERE.glob("*.toml"):
+        old.unlink()
+    rows = ["# file\texit_code\tmessage_substring\tfault"]
+    names = set()
+    for name, text, expect, fault in CASES:
+        assert name not in names, name
+        names.add(name)
+        data = text if isinstance(text, bytes) else text.encode()
+        (HERE / f"{name}.toml").write_bytes(data)
+        rows.append(f"{name}.toml\t2\t{expect}\t{fault}")
+    (HERE / "expected.tsv").write_text("\n".join(rows) + "\n")
+    print(f"wrote {len(CASES)} cases to {HERE}")
+
+
+if __name__ == "__main__":
+    main()
