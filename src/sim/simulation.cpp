@@ -90,7 +90,7 @@ void Simulation::computeForces() {
     }
     if (!terms_.empty()) {
         ScopedTimer t(timers_, tTerms_);
-        const ForceContext ctx{ps_, cells_, params_.box, indexOfId_, time_};
+        const ForceContext ctx{ps_, params_.box, indexOfId_, time_};
         for (auto& term : terms_) term->addForces(ctx);
     }
 }

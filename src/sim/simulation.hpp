@@ -9,31 +9,13 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "core/force_term.hpp"
 #include "core/particles.hpp"
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
 #include "sph/fluid_forces.hpp"
 
 namespace rbcsph::sim {
-
-/// What a force term sees: the particles, the cell list on current positions, the box and the
-/// index of each particle id (ids are 0..N-1; indices change when particles are reordered).
-struct ForceContext {
-    ParticleSet& particles;
-    const neighbor::CellList& cells;
-    const Box& box;
-    const std::vector<std::uint32_t>& indexOfId;
-    Real time;
-};
-
-/// An extra force acting on some particles (e.g. the membrane, coupling module). It ADDS to
-/// ax, ay (m/s^2) after the SPH pair terms.
-class ForceTerm {
-public:
-    virtual ~ForceTerm() = default;
-    virtual std::string_view name() const = 0;
-    virtual void addForces(const ForceContext& ctx) = 0;
-};
 
 struct SimulationParams {
     Box box{};
@@ -51,6 +33,7 @@ public:
     Simulation(SimulationParams params, ParticleSet initial);
 
     void addForceTerm(std::unique_ptr<ForceTerm> term);
+    const std::vector<std::unique_ptr<ForceTerm>>& forceTerms() const noexcept { return terms_; }
     /// Compute pressures, wall states and accelerations of the initial state (a^0).
     void initialise();
     /// One kick-drift-kick step of dt. Throws InstabilityError when a guard trips.
