@@ -35,8 +35,10 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        const int rc = app.exit(e);
-        return rc == 0 ? 0 : kExitUserError;
+        // --help and --version print and succeed; a usage error is bad input: one line, exit 2.
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::fprintf(stderr, "rbcsph: error: %s (run with --help for usage)\n", oneLine(e.what()).c_str());
+        return kExitUserError;
     }
     try {
         return action ? action() : kExitUserError;
