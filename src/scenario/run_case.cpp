@@ -1,6 +1,5 @@
 /// \file runCase: load a case, dispatch on [case] kind, run it with outputs.
 
-#include <chrono>
 #include <cstdio>
 #include <limits>
 
@@ -67,41 +66,17 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
         return p;
     };
 
-    out.frame(s);
-    sample();
+    TimeLoop loop;
+    loop.endTime = c.endTime;
+    loop.frameInterval = c.outputInterval;
+    loop.sampleInterval = c.outputInterval;
+    loop.onFrame = [&] {
+        out.frame(s);
+        sample();
+    };
+    const double wall = runTimeLoop(s, loop, opt);
     const Real dt = s.dt();
-    const auto steps = static_cast<long long>(std::ceil(c.endTime / dt - 1e-6));
-    const Real framesPer = c.outputInterval / dt;
-    long long nextFrame = static_cast<long long>(std::llround(framesPer));
-    if (nextFrame < 1) nextFrame = 1;
-    int frameNo = 1;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto lastReport = t0;
-    try {
-        for (long long k = 1; k <= steps; ++k) {
-            s.step();
-            if (k == nextFrame || k == steps) {
-                out.frame(s);
-                sample();
-                ++frameNo;
-                nextFrame = std::max(k + 1, static_cast<long long>(std::llround(framesPer * frameNo)));
-            }
-            const auto now = std::chrono::steady_clock::now();
-            if (opt.progress && std::chrono::duration<double>(now - lastReport).count() > 0.5) {
-                opt.progress(static_cast<double>(k) / static_cast<double>(steps), s.time());
-                lastReport = now;
-            }
-        }
-    } catch (const InstabilityError&) {
-        // Keep the state that failed for ParaView beside the last good frame.
-        io::writeVtu(opt.out / "failed_state.vtu", s.particles(), s.time());
-        io::Json fail;
-        fail.set("status", "unstable").set("time", s.time()).set("step", s.stepCount());
-        fail.write(opt.out / "summary.json");
-        throw;
-    }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (opt.progress) opt.progress(1.0, s.time());
+    const long long steps = s.stepCount();
 
     // Final profile alone (profile.csv) with the analytic value at the final time.
     const auto pf = analysis::binVelocityX(s.particles(), Phase::Plasma, 0.0, c.width, bins);

@@ -1,6 +1,7 @@
 #include "scenario/run_output.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -56,6 +57,48 @@ void RunOutput::series(const sim::Simulation& s) {
     }
     csv_.row({s.time(), static_cast<Real>(s.stepCount()), ke, vmax, emax, nf ? esum / static_cast<Real>(nf) : 0.0, px, py});
     csv_.flush();
+}
+
+double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt) {
+    const Real dt = s.dt();
+    const auto steps = static_cast<long long>(std::ceil(loop.endTime / dt - 1e-6));
+    const Real perFrame = loop.frameInterval / dt, perSample = loop.sampleInterval / dt;
+    auto nextOf = [](Real per, long long no, long long k) {
+        return std::max(k + 1, static_cast<long long>(std::llround(per * static_cast<Real>(no))));
+    };
+    long long frameNo = 1, sampleNo = 1;
+    long long nextFrame = nextOf(perFrame, 1, 0), nextSample = nextOf(perSample, 1, 0);
+    if (loop.onFrame) loop.onFrame();
+    if (loop.onSample) loop.onSample();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto lastReport = t0;
+    try {
+        for (long long k = 1; k <= steps; ++k) {
+            s.step();
+            if (k == nextSample || k == steps) {
+                if (loop.onSample) loop.onSample();
+                nextSample = nextOf(perSample, ++sampleNo, k);
+            }
+            if (k == nextFrame || k == steps) {
+                if (loop.onFrame) loop.onFrame();
+                nextFrame = nextOf(perFrame, ++frameNo, k);
+            }
+            const auto now = std::chrono::steady_clock::now();
+            if (opt.progress && std::chrono::duration<double>(now - lastReport).count() > 0.5) {
+                opt.progress(static_cast<double>(k) / static_cast<double>(steps), s.time());
+                lastReport = now;
+            }
+        }
+    } catch (const InstabilityError&) {
+        // Keep the state that failed, for ParaView, beside the last good frame.
+        io::writeVtu(opt.out / "failed_state.vtu", s.particles(), s.time());
+        io::Json fail;
+        fail.set("status", "unstable").set("time", s.time()).set("step", s.stepCount());
+        fail.write(opt.out / "summary.json");
+        throw;
+    }
+    if (opt.progress) opt.progress(1.0, s.time());
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long steps) {

@@ -46,6 +46,19 @@ private:
     int frameIndex_ = 0;
 };
 
+/// The step loop of a run: frames every `frameInterval`, samples every `sampleInterval` (both
+/// also at t = 0 and at the end), progress, and on an instability the failing state written to
+/// failed_state.vtu and summary.json marked "unstable" before the error goes on (exit code 3).
+struct TimeLoop {
+    Real endTime = 0;
+    Real frameInterval = 0;
+    Real sampleInterval = 0;
+    std::function<void()> onFrame;
+    std::function<void()> onSample;
+};
+/// Returns the wall-clock seconds spent stepping.
+double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt);
+
 /// Timing and throughput for summary.json: wall seconds, steps, particle-steps/s, per phase.
 io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long steps);
 
