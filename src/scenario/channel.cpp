@@ -37,7 +37,7 @@ int latticeCount(const io::Config& cfg, const char* key, Real extent, Real spaci
 }
 }  // namespace
 
-ChannelCase parseChannelCase(io::Config& cfg) {
+ChannelCase parseChannelCase(io::Config& cfg, const std::function<void(const ChannelCase&)>& readMoreKeys) {
     using io::Bounds;
     ChannelCase c;
     c.length = cfg.requiredReal("domain.length", Bounds::positive());
@@ -62,6 +62,8 @@ ChannelCase parseChannelCase(io::Config& cfg) {
     c.maxMemoryBytes = cfg.integer("limits.max_memory_bytes", c.maxMemoryBytes, 1, std::int64_t{1} << 50);
     c.maxSteps = cfg.integer("limits.max_steps", c.maxSteps, 1, 1'000'000'000'000'000);
     c.maxFrames = cfg.integer("limits.max_frames", c.maxFrames, 1, 1'000'000'000);
+
+    if (readMoreKeys) readMoreKeys(c);
 
     // Unknown keys before the cross-key checks: a misspelt key (its default taken instead) is the
     // likelier cause of a failed check, so it is the one to report.
@@ -131,9 +133,7 @@ BuiltChannel buildChannel(const ChannelCase& c) {
         p.fluid.phases.rho0[static_cast<std::size_t>(ph)] = c.density;
         p.fluid.phases.mu[static_cast<std::size_t>(ph)] = c.viscosity;
     }
-    p.fluid.repulsion = sph::RepulsionMonaghan1994{c.wallRepulsion, dx};
-    if (c.wallRepulsion > 0)
-        p.fluid.repulsionPairs[static_cast<std::size_t>(Phase::Plasma)][static_cast<std::size_t>(Phase::Wall)] = true;
+    p.fluid.setRepulsion(Phase::Plasma, Phase::Wall, sph::RepulsionMonaghan1994{c.wallRepulsion, dx});
     p.bodyForce[static_cast<std::size_t>(Phase::Plasma)] = Vec2{c.bodyForce, 0.0};
 
     b.limits = integrate::timeStepLimits(h, b.soundSpeed, b.nu, std::fabs(c.bodyForce));

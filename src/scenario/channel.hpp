@@ -1,6 +1,7 @@
 #pragma once
 /// \file Channel flows between two walls, periodic along x: start-up Poiseuille (body force)
 /// and Couette (moving walls), the solver's validation cases (Morris, Fox & Zhu 1997).
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -40,7 +41,10 @@ struct ChannelCase {
 /// Read and validate every key (no file is touched); keys read before this call (e.g. case.kind)
 /// count as used, and any other key is refused (cfg.finish()) before the cross-key checks.
 /// Throws UserError.
-ChannelCase parseChannelCase(io::Config& cfg);
+/// `readMoreKeys`, if given, reads the keys of a case built on a channel (e.g. the cell case)
+/// after the channel's own keys and before unknown keys are rejected.
+ChannelCase parseChannelCase(io::Config& cfg,
+                             const std::function<void(const ChannelCase&)>& readMoreKeys = {});
 
 /// UserError if end / dt exceeds limits.max_steps (done in parseChannelCase for a given dt; call
 /// it with the chosen dt when dt = "auto", before touching the file system).

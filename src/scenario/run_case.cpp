@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "io/config.hpp"
 #include "io/run_dir.hpp"
+#include "scenario/cell_case.hpp"
 #include "scenario/channel.hpp"
 #include "scenario/run_output.hpp"
 
@@ -127,8 +128,9 @@ int runCase(const RunOptions& opt) {
     if (opt.caseFile.empty()) throw UserError("run: a case file is required (e.g. cases/poiseuille_startup.toml)");
     io::Config cfg = io::Config::fromFile(opt.caseFile);
     for (const auto& o : opt.overrides) cfg.applyOverride(o);
-    const std::string kind = cfg.string("case.kind", "channel", {"channel"});
+    const std::string kind = cfg.string("case.kind", "channel", {"channel", "cell"});
     cfg.string("case.description", "");
+    if (kind == "cell") return runCellCase(cfg, opt);
     return runChannel(cfg, opt);
 }
 

@@ -39,15 +39,14 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
     const Real eta2 = params_.etaFactor * params_.h * params_.h;
     const auto wall = static_cast<std::int32_t>(Phase::Wall);
     const CubicSpline2D kern = kernel_;
-    const RepulsionMonaghan1994 rep = params_.repulsion;
-    const auto pairs = params_.repulsionPairs;
+    const auto repulsion = params_.repulsion;
 
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         if (phase[i] == wall) { ps.drho[i] = 0; ps.ax[i] = 0; ps.ay[i] = 0; continue; }
         const Real vxi = vx[i], vyi = vy[i];
         const Real pri = pOverRho2_[i], iri = invRho_[i], mui = mu_[i];
-        const auto& repRow = pairs[static_cast<std::size_t>(phase[i])];
+        const auto& repRow = repulsion[static_cast<std::size_t>(phase[i])];
         Real drho = 0, axi = 0, ayi = 0;
         cells.forEachNeighbor(i, x, y, [&](std::uint32_t j, Real dx, Real dy, Real r2) {
             const Real r = std::sqrt(r2);
@@ -65,7 +64,8 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
             const Real visc = mj * (mui + mu_[j]) * F * r2 * iri * invRho_[j] / (r2 + eta2);
             axi += pterm * dx + visc * dvxv;
             ayi += pterm * dy + visc * dvyv;
-            if (repRow[static_cast<std::size_t>(phase[j])]) {
+            const RepulsionMonaghan1994& rep = repRow[static_cast<std::size_t>(phase[j])];
+            if (rep.strength > 0) {
                 const Real g = rep.factor(r2);
                 axi += g * dx;
                 ayi += g * dy;

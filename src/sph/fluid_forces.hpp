@@ -32,9 +32,14 @@ struct FluidParams {
     Eos eos{};
     PhaseTable phases{};
     Real etaFactor = 0.01; ///< eta^2 = etaFactor h^2 in the viscous denominator (Morris 1997)
-    RepulsionMonaghan1994 repulsion{};
-    /// repulsionPairs[a][b]: particle of phase a is pushed away from particles of phase b.
-    std::array<std::array<bool, kPhaseCount>, kPhaseCount> repulsionPairs{};
+    /// repulsion[a][b]: how a particle of phase a is pushed away from particles of phase b
+    /// (strength 0: no repulsion). Keep it symmetric for momentum conservation.
+    std::array<std::array<RepulsionMonaghan1994, kPhaseCount>, kPhaseCount> repulsion{};
+    /// Set the repulsion between phases a and b, both ways.
+    void setRepulsion(Phase a, Phase b, RepulsionMonaghan1994 r) {
+        repulsion[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = r;
+        repulsion[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)] = r;
+    }
 };
 
 class FluidForces {

@@ -22,8 +22,7 @@ sim::Simulation makeFreeBlock(unsigned seed) {
     p.fluid.eos = sph::Eos{sph::EosKind::Tait, 1.0, 0.0};
     p.fluid.phases.rho0.fill(rho0);
     p.fluid.phases.mu.fill(1e-3);
-    p.fluid.repulsion = {0.01, dx};
-    p.fluid.repulsionPairs[0][0] = true;  // exercise the repulsion term too (pairwise, antisymmetric)
+    p.fluid.setRepulsion(Phase::Plasma, Phase::Plasma, {0.01, dx});  // exercise the repulsion term too
     p.dt = 2e-9;
     p.densityBand = 0.9;
     ParticleSet ps;

@@ -1,0 +1,406 @@
+#include "scenario/cell_case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include "analysis/cell_metrics.hpp"
+#include "core/error.hpp"
+#include "core/polygon.hpp"
+#include "coupling/membrane_force.hpp"
+#include "io/run_dir.hpp"
+#include "membrane/relax.hpp"
+#include "membrane/ring_energy.hpp"
+#include "membrane/ring_shape.hpp"
+#include "scenario/run_output.hpp"
+
+namespace rbcsph::scenario {
+
+namespace fs = std::filesystem;
+
+namespace {
+void readCellKeys(io::Config& cfg, const ChannelCase& ch, CellCase& c);
+CellCase checkCellCase(const io::Config& cfg, CellCase& c);
+}  // namespace
+
+CellCase parseCellCase(io::Config& cfg) {
+    CellCase c;
+    c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readCellKeys(cfg, ch, c); });
+    return checkCellCase(cfg, c);
+}
+
+namespace {
+void readCellKeys(io::Config& cfg, const ChannelCase& ch, CellCase& c) {
+    using io::Bounds;
+    c.cytoplasmDensity = cfg.real("cytoplasm.density", 1050.0, Bounds::positive());
+    c.cytoplasmViscosity = cfg.real("cytoplasm.viscosity", 1e-3, Bounds::positive());
+    c.preset = cfg.string("membrane.preset", "section-2.1", membrane::presetNames());
+    c.particles = static_cast<int>(cfg.integer("membrane.particles", membrane::kPaperParticles, 3, 100000));
+    c.radius = cfg.real("membrane.radius", membrane::kPaperRadius, Bounds::positive());
+    c.areaFraction = cfg.real("membrane.area_fraction", membrane::kPaperAreaFraction, {0.0, 1.0, true, false});
+    c.membraneDensity = cfg.real("membrane.density", 1098.0, Bounds::positive());
+    c.membraneViscosity = cfg.real("membrane.viscosity", 1e-3, Bounds::positive());
+    c.shape = cfg.string("membrane.shape", "relax");
+    c.orientation = cfg.string("membrane.orientation", "across", {"across", "along"});
+    c.centreX = cfg.real("membrane.centre_x", 0.5 * ch.length, Bounds::closed(0.0, ch.length));
+    c.centreY = cfg.real("membrane.centre_y", 0.5 * ch.width, Bounds::closed(0.0, ch.width));
+    c.clearanceOverDx = cfg.real("membrane.clearance_over_dx", 0.75, Bounds::closed(0.0, 2.0));
+    const auto rep = cfg.realOrAuto("membrane.repulsion", std::nullopt, Bounds::nonNegative());
+    c.repulsionAuto = !rep.has_value();
+    c.repulsionStrength = rep.value_or(0.0);
+    c.repulsionCutoffOverDx = cfg.real("membrane.repulsion_cutoff_over_dx", 0.75, {0.0, 2.0, true, false});
+    c.drivenPhases = cfg.stringList("drive.phases", {"plasma"}, {"plasma", "cytoplasm", "membrane"});
+    c.cellInterval = cfg.real("output.cell_interval", ch.outputInterval / 10, Bounds::positive());
+}
+
+CellCase checkCellCase(const io::Config& cfg, CellCase& c) {
+    const auto& ch = c.channel;
+    if (c.shape != "relax" && !fs::exists(c.shape))
+        cfg.fail("membrane.shape", "expected \"relax\" or an existing shape.csv file");
+    c.params = membrane::makeParams(membrane::presetByName(c.preset), c.particles, c.radius, c.areaFraction);
+    // The cell must fit: its diameter at rest is about 2.7 R0 (7.6 um for R0 = 2.8 um).
+    const Real extent = 2.0 * c.radius * 1.4;
+    if (c.orientation == "across" && extent > ch.width)
+        cfg.fail("domain.width", "too narrow for a cell of membrane.radius " + std::to_string(c.radius) +
+                                     " m placed across the channel (needs > " + std::to_string(extent) + " m)");
+    if (extent > ch.length)
+        cfg.fail("domain.length", "shorter than the cell (needs > " + std::to_string(extent) + " m)");
+    const Real ratio = ch.outputInterval / c.cellInterval;
+    if (ratio < 1 - 1e-9 || std::fabs(ratio - std::round(ratio)) > 1e-6 * ratio)
+        cfg.fail("output.cell_interval", "must divide output.interval a whole number of times");
+    return c;
+}
+}  // namespace
+
+BuiltCell buildCell(const CellCase& c) {
+    BuiltCell out;
+    out.base = buildChannel(c.channel);
+    auto& b = out.base;
+    auto& p = b.params;
+    const Real dx = c.channel.spacing;
+
+    // Rest shape, then placed (paper section 3.1: major axis vertical; 3.2: horizontal).
+    std::vector<Vec2> shape = c.shape == "relax" ? membrane::makeRestShape(c.params, c.particles, c.radius).ring
+                                                 : membrane::loadShape(c.shape);
+    if (static_cast<int>(shape.size()) != c.particles)
+        throw UserError(c.shape + ": has " + std::to_string(shape.size()) + " points but membrane.particles = " +
+                        std::to_string(c.particles));
+    std::vector<Vec2> ring = membrane::alignShape(shape, c.orientation == "across", {c.centreX, c.centreY});
+    if (membrane::signedArea(ring) < 0) std::reverse(ring.begin() + 1, ring.end());  // counter-clockwise
+    out.membraneArea = membrane::signedArea(ring);
+    for (const auto& r : ring)
+        if (r.y < dx || r.y > c.channel.width - dx)
+            throw UserError("membrane.centre_y: the cell would touch a wall (keep it at least one spacing away)");
+
+    // Lattice: sites inside the ring become cytoplasm, sites too close to it are removed.
+    const Real clearance = c.clearanceOverDx * dx;
+    const Box& box = p.box;
+    ParticleSet fluid = std::move(b.particles);
+    ParticleSet ps;
+    ps.reserve(fluid.size() + ring.size());
+    std::int64_t id = 0;
+    const Real mMembrane = c.membraneDensity * dx * dx;
+    for (const auto& r : ring) {
+        ParticleInit pi;
+        pi.r = {box.wrapX(r.x), r.y};
+        pi.rho = c.membraneDensity;
+        pi.mass = mMembrane;
+        pi.phase = Phase::Membrane;
+        pi.id = id++;
+        ps.add(pi);
+    }
+    out.membraneCount = ring.size();
+    const std::span<const Vec2> poly(ring);
+    for (std::size_t i = 0; i < fluid.size(); ++i) {
+        ParticleInit pi;
+        pi.r = fluid.pos(i);
+        pi.v = fluid.vel(i);
+        pi.rho = fluid.rho[i];
+        pi.mass = fluid.mass[i];
+        pi.phase = fluid.phaseOf(i);
+        if (pi.phase != Phase::Wall) {
+            // Nearest periodic image of the site relative to the cell centre.
+            const Vec2 q{c.centreX + box.wrapDx(pi.r.x - c.centreX), pi.r.y};
+            if (distanceToPolygon(poly, q) < clearance) { ++out.removed; continue; }
+            if (insidePolygon(poly, q)) {
+                pi.phase = Phase::Cytoplasm;
+                pi.rho = c.cytoplasmDensity;
+                pi.mass = c.cytoplasmDensity * dx * dx;
+                ++out.cytoplasmCount;
+            } else {
+                ++out.plasmaCount;
+            }
+        } else {
+            ++out.wallCount;
+        }
+        pi.id = id++;
+        ps.add(pi);
+    }
+    b.particles = std::move(ps);
+    out.filledArea = static_cast<Real>(out.cytoplasmCount) * dx * dx;
+
+    // Materials: each phase its own reference density (REFERENCES.md section 1) and viscosity.
+    auto& ph = p.fluid.phases;
+    ph.rho0[static_cast<std::size_t>(Phase::Cytoplasm)] = c.cytoplasmDensity;
+    ph.mu[static_cast<std::size_t>(Phase::Cytoplasm)] = c.cytoplasmViscosity;
+    ph.rho0[static_cast<std::size_t>(Phase::Membrane)] = c.membraneDensity;
+    ph.mu[static_cast<std::size_t>(Phase::Membrane)] = c.membraneViscosity;
+
+    // Drive: the body force acts on the listed phases (the paper: on the plasma).
+    const Vec2 g{c.channel.bodyForce, 0.0};
+    p.bodyForce = {};
+    for (const auto& name : c.drivenPhases) {
+        const Phase which = name == "plasma" ? Phase::Plasma : name == "cytoplasm" ? Phase::Cytoplasm : Phase::Membrane;
+        p.bodyForce[static_cast<std::size_t>(which)] = g;
+    }
+
+    // Repulsion (Monaghan 1994, the paper's Lennard-Jones barrier): fluid <-> membrane on both
+    // sides, plasma <-> cytoplasm, and everything <-> walls at the walls' strength.
+    const Real D = c.repulsionAuto ? b.soundSpeed * b.soundSpeed : c.repulsionStrength;
+    const sph::RepulsionMonaghan1994 rm{D, c.repulsionCutoffOverDx * dx};
+    p.fluid.setRepulsion(Phase::Plasma, Phase::Membrane, rm);
+    p.fluid.setRepulsion(Phase::Cytoplasm, Phase::Membrane, rm);
+    p.fluid.setRepulsion(Phase::Plasma, Phase::Cytoplasm, rm);
+    const sph::RepulsionMonaghan1994 rw{c.channel.wallRepulsion, dx};
+    for (Phase f : {Phase::Plasma, Phase::Cytoplasm, Phase::Membrane}) p.fluid.setRepulsion(f, Phase::Wall, rw);
+
+    // Time step: the membrane springs add their own limit.
+    const Real nuMax = std::max({c.channel.viscosity / c.channel.density, c.cytoplasmViscosity / c.cytoplasmDensity,
+                                 c.membraneViscosity / c.membraneDensity});
+    b.limits = integrate::timeStepLimits(p.fluid.h, b.soundSpeed, nuMax, std::fabs(c.channel.bodyForce));
+    out.membraneTimeStep =
+        0.5 / std::sqrt(coupling::membraneStiffnessMax(c.params, ring.size()) / mMembrane);
+    if (c.channel.dt) {
+        p.dt = *c.channel.dt;
+        b.dtChoice = "given";
+    } else {
+        const Real limit = std::min(b.limits.smallest(), out.membraneTimeStep);
+        const Real target = c.channel.dtSafety * limit;
+        // The largest step within the limits that divides the sampling interval exactly.
+        p.dt = c.cellInterval / std::ceil(c.cellInterval / target - 1e-9);
+        b.dtChoice = std::string("auto (") + (out.membraneTimeStep < b.limits.smallest() ? "membrane" : b.limits.limiting()) +
+                     " limit)";
+    }
+    return out;
+}
+
+namespace {
+
+std::vector<Real> cellRow(Real t, const analysis::CellMetrics& m, const membrane::Energies& e) {
+    return {t,
+            m.centroid.x,
+            m.centroid.y,
+            m.velocity.x,
+            m.velocity.y,
+            m.area,
+            m.perimeter,
+            m.length,
+            m.width,
+            m.inclination,
+            m.taggedMaterialAngle,
+            m.taggedPolarAngle,
+            m.deformationIndex,
+            m.rearDepth,
+            m.frontDepth,
+            m.symmetryError,
+            static_cast<Real>(m.wrongSide),
+            m.cytoplasmRotation,
+            m.membraneRotation,
+            e.stretch,
+            e.bend,
+            e.area,
+            e.total()};
+}
+
+/// Least-squares slope of y(t) (unit of y per s).
+Real slope(const std::vector<Real>& t, const std::vector<Real>& y) {
+    const auto n = static_cast<Real>(t.size());
+    if (t.size() < 2) return 0;
+    Real st = 0, sy = 0, stt = 0, sty = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) { st += t[k]; sy += y[k]; stt += t[k] * t[k]; sty += t[k] * y[k]; }
+    const Real den = n * stt - st * st;
+    return den != 0 ? (n * sty - st * sy) / den : 0.0;
+}
+
+Real mean(const std::vector<Real>& v) {
+    Real s = 0;
+    for (Real x : v) s += x;
+    return v.empty() ? 0 : s / static_cast<Real>(v.size());
+}
+Real stddev(const std::vector<Real>& v) {
+    const Real m = mean(v);
+    Real s = 0;
+    for (Real x : v) s += (x - m) * (x - m);
+    return v.size() > 1 ? std::sqrt(s / static_cast<Real>(v.size() - 1)) : 0.0;
+}
+
+}  // namespace
+
+int runCellCase(io::Config& cfg, const RunOptions& opt) {
+    const CellCase c = parseCellCase(cfg);
+    BuiltCell bc = buildCell(c);
+    auto& b = bc.base;
+    checkStepCount(cfg, c.channel, b.params.dt);
+
+    io::prepareOutputDir(opt.out, opt.overwrite);
+    io::writeFileAtomic(opt.out / "config.resolved.toml", cfg.resolvedToml());
+    io::Json runInfo = io::buildInfoJson(opt.threads, opt.commandLine);
+    runInfo.write(opt.out / "run.json");
+
+    std::fprintf(stderr,
+                 "rbcsph: cell: %zu membrane, %zu cytoplasm, %zu plasma, %zu wall particles (%zu lattice sites "
+                 "cleared); cytoplasm fills %.4g um^2 of the %.4g um^2 enclosed\n"
+                 "rbcsph: c = %.4g m/s (%s); dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g, force %.3g, membrane "
+                 "%.3g s\n",
+                 bc.membraneCount, bc.cytoplasmCount, bc.plasmaCount, bc.wallCount, bc.removed, bc.filledArea * 1e12,
+                 bc.membraneArea * 1e12, b.soundSpeed, b.soundSpeedAuto ? "auto, Morris 1997" : "given", b.params.dt,
+                 b.dtChoice.c_str(), b.limits.cfl, b.limits.viscous, b.limits.force, bc.membraneTimeStep);
+    const Real limit = std::min(b.limits.smallest(), bc.membraneTimeStep);
+    if (b.params.dt > limit * (1 + 1e-9))
+        std::fprintf(stderr, "rbcsph: warning: time.dt = %.4g s exceeds the stability limit %.4g s\n", b.params.dt,
+                     limit);
+
+    sim::Simulation s(b.params, std::move(b.particles));
+    auto force = std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount);
+    const coupling::MembraneForce* membraneForce = force.get();
+    s.addForceTerm(std::move(force));
+    s.initialise();
+
+    RunOutput out(opt.out, c.channel.writeFrames);
+    io::CsvWriter cellCsv(opt.out / "cell.csv",
+                          {{"time", "s"},
+                           {"x", "m"},
+                           {"y", "m"},
+                           {"vx", "m/s"},
+                           {"vy", "m/s"},
+                           {"area", "m^2"},
+                           {"perimeter", "m"},
+                           {"length", "m"},
+                           {"width", "m"},
+                           {"inclination", "rad"},
+                           {"tagged_material_angle", "rad"},
+                           {"tagged_polar_angle", "rad"},
+                           {"deformation_index", "1"},
+                           {"rear_depth", "m"},
+                           {"front_depth", "m"},
+                           {"symmetry_error", "1"},
+                           {"wrong_side", "1"},
+                           {"cytoplasm_rotation", "rad/s"},
+                           {"membrane_rotation", "rad/s"},
+                           {"E_l", "J/m"},
+                           {"E_b", "J/m"},
+                           {"E_s", "J/m"},
+                           {"E", "J/m"}});
+    io::CsvWriter outline(opt.out / "membrane.csv", {{"time", "s"}, {"index", "1"}, {"x", "m"}, {"y", "m"}});
+    analysis::CellTracker tracker(0, bc.membraneCount, 0.5 * c.channel.width);
+    std::vector<analysis::CellMetrics> history;
+    std::vector<Real> times;
+    int maxWrong = 0;
+    auto sample = [&] {
+        const auto m = tracker.measure(s.particles(), s.params().box, s.indexOfId());
+        cellCsv.row(cellRow(s.time(), m, membraneForce->energies()));
+        cellCsv.flush();
+        history.push_back(m);
+        times.push_back(s.time());
+        maxWrong = std::max(maxWrong, m.wrongSide);
+    };
+    TimeLoop loop;
+    loop.endTime = c.channel.endTime;
+    loop.frameInterval = c.channel.outputInterval;
+    loop.sampleInterval = c.cellInterval;
+    loop.onSample = sample;
+    loop.onFrame = [&] {
+        out.frame(s);
+        std::vector<Vec2> ring;
+        gatherRing(s.particles(), s.params().box, s.indexOfId(), 0, bc.membraneCount, ring);
+        for (std::size_t k = 0; k < ring.size(); ++k)
+            outline.row({s.time(), static_cast<Real>(k), ring[k].x, ring[k].y});
+        outline.flush();
+    };
+    const double wall = runTimeLoop(s, loop, opt);
+
+    // Headline metrics over the second half of the run (the settled part).
+    const std::size_t half = history.size() / 2;
+    std::vector<Real> tt, vx, incl, phi, cyto, mem;
+    Real phiUnwrapped = 0, areaDev = 0;
+    for (std::size_t k = 0; k < history.size(); ++k) {
+        const auto& m = history[k];
+        areaDev = std::max(areaDev, std::fabs(m.area / history.front().area - 1.0));
+        if (k > 0) {  // unwrap the material angle
+            Real d = m.taggedMaterialAngle - history[k - 1].taggedMaterialAngle;
+            d -= 2 * std::numbers::pi * std::round(d / (2 * std::numbers::pi));
+            phiUnwrapped += d;
+        }
+        if (k >= half) {
+            tt.push_back(times[k]);
+            vx.push_back(m.velocity.x);
+            incl.push_back(m.inclination);
+            phi.push_back(phiUnwrapped);
+            cyto.push_back(m.cytoplasmRotation);
+            mem.push_back(m.membraneRotation);
+        }
+    }
+    const auto& last = history.back();
+    const Real nu = c.channel.viscosity / c.channel.density;
+    const Real W = c.channel.width;
+    const Real uMax = c.channel.bodyForce * W * W / (8 * nu);  // plasma alone, no cell
+    const Real uMean = c.channel.bodyForce * W * W / (12 * nu);
+    const Real shearRate = (c.channel.topVelocity - c.channel.bottomVelocity) / W;
+    const Real a1 = 0.5 * last.length, a2 = 0.5 * last.width;
+    const Real ttRate = slope(tt, phi);                         // rad/s, material angle
+    const Real ksRate = -shearRate * a1 * a2 / (a1 * a1 + a2 * a2);  // Keller-Skalak, clockwise for +shear
+    io::Json summary;
+    summary.set("status", "ok")
+        .set("case", "cell")
+        .set("preset", c.preset)
+        .set("particles", static_cast<long long>(s.particles().size()))
+        .set("membrane_particles", static_cast<long long>(bc.membraneCount))
+        .set("cytoplasm_particles", static_cast<long long>(bc.cytoplasmCount))
+        .set("plasma_particles", static_cast<long long>(bc.plasmaCount))
+        .set("wall_particles", static_cast<long long>(bc.wallCount))
+        .set("cleared_sites", static_cast<long long>(bc.removed))
+        .set("cytoplasm_filled_area_m2", bc.filledArea)
+        .set("membrane_enclosed_area_m2", bc.membraneArea)
+        .set("sound_speed_m_per_s", b.soundSpeed)
+        .set("dt_s", s.dt())
+        .set("dt_choice", b.dtChoice)
+        .set("membrane_time_step_limit_s", bc.membraneTimeStep)
+        .set("max_wrong_side", maxWrong)
+        .set("max_area_change", areaDev)
+        .set("final_length_m", last.length)
+        .set("final_width_m", last.width)
+        .set("final_deformation_index", last.deformationIndex)
+        .set("final_inclination_rad", last.inclination)
+        .set("final_rear_depth_m", last.rearDepth)
+        .set("final_front_depth_m", last.frontDepth)
+        .set("final_symmetry_error", last.symmetryError)
+        .set("final_centroid_y_offset_m", last.centroid.y - 0.5 * W)
+        .set("cell_velocity_x_m_per_s", mean(vx))
+        .set("plasma_max_speed_no_cell_m_per_s", uMax)
+        .set("plasma_mean_speed_no_cell_m_per_s", uMean)
+        .set("inclination_mean_rad", mean(incl))
+        .set("inclination_std_rad", stddev(incl))
+        .set("shear_rate_per_s", shearRate)
+        .set("tank_treading_rate_rad_per_s", ttRate)
+        .set("keller_skalak_rate_rad_per_s", ksRate)
+        .set("tank_treading_ratio", ksRate != 0 ? ttRate / ksRate : 0.0)
+        .set("tagged_angle_advance_rad", phiUnwrapped)
+        .set("cytoplasm_rotation_mean_rad_per_s", mean(cyto))
+        .set("membrane_rotation_mean_rad_per_s", mean(mem))
+        .set("final_energy_J_per_m", membraneForce->energies().total())
+        .set("clamped_bend_angles", membraneForce->energies().clampedAngles)
+        .set("timing", timingJson(s, wall, s.stepCount()));
+    summary.write(opt.out / "summary.json");
+    runInfo.set("end_time", io::utcNow());
+    runInfo.write(opt.out / "run.json");
+    std::fprintf(stderr,
+                 "rbcsph: done in %.1f s; cell vx %.4g m/s, D.I. %.3f, inclination %.3f rad, tank-treading %.4g rad/s "
+                 "(Keller-Skalak %.4g), wrong side max %d, area change %.2e\n",
+                 wall, mean(vx), last.deformationIndex, mean(incl), ttRate, ksRate, maxWrong, areaDev);
+    if (opt.plots) runPlotScript(opt.scriptsDir, "plot_cell.py", opt.out);
+    return kExitOk;
+}
+
+}  // namespace rbcsph::scenario
