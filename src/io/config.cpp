@@ -48,21 +48,68 @@ std::string oneLine(std::string_view s, std::size_t kMax = std::string::npos) {
     return out;
 }
 
-/// Text of a node for messages (one line).
-std::string nodeText(const toml::node& n) {
-    constexpr std::size_t kMaxValue = 80;
-    if (auto s = n.value<std::string>(); s && n.is_string()) return oneLine('"' + *s + '"', kMaxValue);
-    if (n.is_floating_point()) {
-        const double v = *n.value<double>();
-        if (std::isnan(v)) return "nan";
-        if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-        std::string t = formatReal(v);
-        if (t.find_first_of(".e") == std::string::npos) t += ".0";  // keep it a TOML float
-        return t;
+constexpr std::size_t kMaxValueText = 80;
+
+/// Append the TOML text of `n` on one line, stopping once `out` is longer than kMaxValueText.
+/// Arrays and tables are written here rather than by toml++'s formatter: toml++ 3.3 estimates
+/// their width with static_cast<size_t>(log10(v)), undefined for |v| < 1, inf, nan and INT64_MIN
+/// (found by fuzz/fuzz_config.cpp with UBSan).
+void appendNodeText(const toml::node& n, std::string& out) {
+    if (out.size() > kMaxValueText) return;
+    switch (n.type()) {
+        case toml::node_type::string: out += '"' + *n.value<std::string>() + '"'; return;
+        case toml::node_type::integer: out += std::to_string(*n.value<std::int64_t>()); return;
+        case toml::node_type::boolean: out += *n.value<bool>() ? "true" : "false"; return;
+        case toml::node_type::floating_point: {
+            const double v = *n.value<double>();
+            if (std::isnan(v)) out += "nan";
+            else if (std::isinf(v)) out += v > 0 ? "inf" : "-inf";
+            else {
+                std::string t = formatReal(v);
+                if (t.find_first_of(".e") == std::string::npos) t += ".0";  // keep it a TOML float
+                out += t;
+            }
+            return;
+        }
+        case toml::node_type::array: {
+            out += '[';
+            bool first = true;
+            for (const auto& e : *n.as_array()) {
+                if (out.size() > kMaxValueText) return;
+                if (!first) out += ", ";
+                first = false;
+                appendNodeText(e, out);
+            }
+            out += ']';
+            return;
+        }
+        case toml::node_type::table: {
+            out += "{ ";
+            bool first = true;
+            for (const auto& [k, v] : *n.as_table()) {
+                if (out.size() > kMaxValueText) return;
+                if (!first) out += ", ";
+                first = false;
+                out += std::string(k.str()) + " = ";
+                appendNodeText(v, out);
+            }
+            out += " }";
+            return;
+        }
+        default: {  // date, time, date-time
+            std::ostringstream os;
+            n.visit([&os](const auto& v) { os << v; });
+            out += os.str();
+            return;
+        }
     }
-    std::ostringstream os;
-    n.visit([&os](const auto& v) { os << v; });
-    return oneLine(os.str(), kMaxValue);
+}
+
+/// Text of a node for messages (one line, at most about 80 characters).
+std::string nodeText(const toml::node& n) {
+    std::string raw;
+    appendNodeText(n, raw);
+    return oneLine(raw, kMaxValueText);
 }
 
 std::string nodeType(const toml::node& n) {
@@ -325,7 +372,7 @@ std::string Config::string(std::string_view key, std::string def, const std::vec
         v = *n->value<std::string>();
     }
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end())
-        impl_->fail(key, oneLine('"' + v + '"', 80), "expected one of " + joinQuoted(allowed));
+        impl_->fail(key, oneLine('"' + v + '"', kMaxValueText), "expected one of " + joinQuoted(allowed));
     impl_->record(key, v);
     return v;
 }
@@ -345,7 +392,7 @@ std::vector<std::string> Config::stringList(std::string_view key, std::vector<st
     }
     for (const auto& s : v)
         if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
-            impl_->fail(key, oneLine('"' + s + '"', 80), "expected each of " + joinQuoted(allowed));
+            impl_->fail(key, oneLine('"' + s + '"', kMaxValueText), "expected each of " + joinQuoted(allowed));
     toml::array out;
     for (const auto& s : v) out.push_back(s);
     impl_->record(key, out);

@@ -187,6 +187,14 @@ TEST(Config, MessagesAreOneLineEvenForMultiLineValues) {
     }
 }
 
+TEST(Config, ArrayValuesAreShownWithoutTomlppsFormatter) {
+    // toml++ 3.3's formatter computes static_cast<size_t>(log10(v)) for array elements: undefined
+    // for |v| < 1, nan and INT64_MIN. The message is built by Config itself (found by the fuzzer).
+    Config cfg = Config::fromString("a.v = [2.5e-5, -9223372036854775808, nan, { x = 0.5 }]\n", "v.toml");
+    EXPECT_EQ(userErrorOf([&] { cfg.real("a.v", 0.0); }),
+              "v.toml: a.v = [2.5e-05, -9223372036854775808, nan, { x = 0.5 }]: expected a finite number, got an array");
+}
+
 TEST(Config, InvalidTomlNamesTheLine) {
     const std::string msg = userErrorOf([] { (void)Config::fromString("[a]\nx = 1\ny = = 2\n", "bad.toml"); });
     EXPECT_TRUE(contains(msg, "bad.toml:3: invalid TOML")) << "file and line of the syntax error: " << msg;
