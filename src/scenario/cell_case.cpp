@@ -292,15 +292,27 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
                            {"E_l", "J/m"},
                            {"E_b", "J/m"},
                            {"E_s", "J/m"},
-                           {"E", "J/m"}});
+                           {"E", "J/m"},
+                           {"plasma_mean_vx", "m/s"},
+                           {"plasma_max_vx", "m/s"}});
     io::CsvWriter outline(opt.out / "membrane.csv", {{"time", "s"}, {"index", "1"}, {"x", "m"}, {"y", "m"}});
     analysis::CellTracker tracker(0, bc.membraneCount, 0.5 * c.channel.width);
     std::vector<analysis::CellMetrics> history;
-    std::vector<Real> times;
+    std::vector<Real> times, plasmaMean, plasmaMax;
     int maxWrong = 0;
     auto sample = [&] {
         const auto m = tracker.measure(s.particles(), s.params().box, s.indexOfId());
-        cellCsv.row(cellRow(s.time(), m, membraneForce->energies()));
+        const auto& ps = s.particles();
+        Real sum = 0, vmax = -std::numeric_limits<Real>::infinity();
+        std::size_t np = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.phaseOf(i) == Phase::Plasma) { sum += ps.vx[i]; vmax = std::max(vmax, ps.vx[i]); ++np; }
+        auto row = cellRow(s.time(), m, membraneForce->energies());
+        row.push_back(np ? sum / static_cast<Real>(np) : 0.0);
+        row.push_back(vmax);
+        plasmaMean.push_back(row[row.size() - 2]);
+        plasmaMax.push_back(vmax);
+        cellCsv.row(row);
         cellCsv.flush();
         history.push_back(m);
         times.push_back(s.time());
@@ -323,7 +335,7 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
 
     // Headline metrics over the second half of the run (the settled part).
     const std::size_t half = history.size() / 2;
-    std::vector<Real> tt, vx, incl, phi, cyto, mem;
+    std::vector<Real> tt, vx, incl, phi, cyto, mem, pmean, pmax;
     Real phiUnwrapped = 0, areaDev = 0;
     for (std::size_t k = 0; k < history.size(); ++k) {
         const auto& m = history[k];
@@ -340,6 +352,8 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
             phi.push_back(phiUnwrapped);
             cyto.push_back(m.cytoplasmRotation);
             mem.push_back(m.membraneRotation);
+            pmean.push_back(plasmaMean[k]);
+            pmax.push_back(plasmaMax[k]);
         }
     }
     const auto& last = history.back();
@@ -378,6 +392,8 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
         .set("final_symmetry_error", last.symmetryError)
         .set("final_centroid_y_offset_m", last.centroid.y - 0.5 * W)
         .set("cell_velocity_x_m_per_s", mean(vx))
+        .set("plasma_mean_vx_m_per_s", mean(pmean))
+        .set("plasma_max_vx_m_per_s", mean(pmax))
         .set("plasma_max_speed_no_cell_m_per_s", uMax)
         .set("plasma_mean_speed_no_cell_m_per_s", uMean)
         .set("inclination_mean_rad", mean(incl))

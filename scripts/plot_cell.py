@@ -1,0 +1,197 @@
+#!/usr/bin/python3
+"""Figures of a cell run (rbcsph run cases/poiseuille.toml or cases/shear.toml), like the paper's:
+
+  outlines.png   the membrane at the frame times (paper Fig. 5 for Poiseuille: the shape at
+                 0, 2, ..., 10 ms side by side; Fig. 6 for shear: the tagged particle 0, the
+                 paper's black dot, moving round the membrane)
+  velocity.png   the velocity field of plasma and cytoplasm at one frame (paper Fig. 7), and the
+                 cytoplasm's velocity relative to the cell (its circulation)
+  cell_series.png  cell velocity (with the plasma's mean and max), inclination, tagged
+                 material angle (unwrapped) and deformation index against time
+
+    /usr/bin/python3 scripts/plot_cell.py RUN_DIR [--velocity-time T]
+"""
+import csv
+import json
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    names = [h.split(" [")[0] for h in rows[0]]
+    data = np.array([[float(v) for v in r] for r in rows[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def read_vtu(path):
+    root = ET.parse(path).getroot()
+    arrays = {}
+    for da in root.iter("DataArray"):
+        name = da.get("Name")
+        vals = np.array(da.text.split(), dtype=float) if da.text else np.zeros(0)
+        comps = int(da.get("NumberOfComponents", "1"))
+        if name is None:  # the Points array
+            name = "points"
+        arrays[name] = vals.reshape(-1, comps) if comps > 1 else vals
+    return arrays
+
+
+def frames_of(run):
+    root = ET.parse(run / "run.pvd").getroot()
+    return [(float(d.get("timestep")), run / d.get("file")) for d in root.iter("DataSet")]
+
+
+def outlines(run, cfg, mem, out):
+    times = np.unique(mem["time"])
+    L = cfg["length"]
+    W = cfg["width"]
+    fig, ax = plt.subplots(figsize=(10, 3.2) if cfg["poiseuille"] else (6.4, 4.0))
+    if cfg["poiseuille"]:
+        # Side by side as in the paper's Figure 5: pick 6 frames evenly spread over the run.
+        pick = times[np.linspace(0, len(times) - 1, min(6, len(times))).round().astype(int)]
+        for k, t in enumerate(pick):
+            m = mem["time"] == t
+            x, y = mem["x"][m], mem["y"][m]
+            x0 = x.mean()
+            xs = (x - x0) * 1e6 + k * 9.0
+            ax.fill(np.append(xs, xs[0]), np.append(y, y[0]) * 1e6, color="tab:red", alpha=0.35)
+            ax.plot(np.append(xs, xs[0]), np.append(y, y[0]) * 1e6, "-", color="tab:red", lw=1)
+            ax.text(k * 9.0, -1.0, f"{t * 1e3:.1f} ms", ha="center", fontsize=9)
+        ax.axhline(0, color="k", lw=2)
+        ax.axhline(W * 1e6, color="k", lw=2)
+        ax.set_xlim(-5, 9.0 * (len(pick) - 1) + 5)
+        ax.set_ylim(-1.8, W * 1e6 + 0.5)
+        ax.set_title("Cell shape in Poiseuille flow (flow to the right), paper Fig. 5")
+    else:
+        pick = times[np.linspace(0, len(times) - 1, min(5, len(times))).round().astype(int)]
+        colors = plt.cm.viridis(np.linspace(0, 0.9, len(pick)))
+        for t, col in zip(pick, colors):
+            m = mem["time"] == t
+            x, y = mem["x"][m] * 1e6, mem["y"][m] * 1e6
+            ax.plot(np.append(x, x[0]), np.append(y, y[0]), "-", color=col, lw=1, label=f"{t * 1e3:.2f} ms")
+            ax.plot(x[0], y[0], "o", color="k", ms=6)
+            ax.plot(x[0], y[0], "o", color=col, ms=3)
+        ax.axhline(0, color="k", lw=2)
+        ax.axhline(W * 1e6, color="k", lw=2)
+        ax.legend(fontsize=7, loc="upper right")
+        ax.set_title("Tank-treading: tagged particle 0 (dots) moves clockwise, paper Fig. 6")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (um)")
+    ax.set_ylabel("y (um)")
+    fig.tight_layout()
+    fig.savefig(out / "outlines.png", dpi=130)
+    plt.close(fig)
+
+
+def velocity(run, cfg, cell, t_want, out):
+    frames = frames_of(run)
+    if not frames:
+        return
+    t, path = min(frames, key=lambda f: abs(f[0] - t_want))
+    a = read_vtu(path)
+    pts, vel, phase = a["points"], a["velocity"], a["phase"].astype(int)
+    k = np.argmin(np.abs(cell["time"] - t))
+    cx, cy = cell["x"][k], cell["y"][k]
+    vcx, vcy = cell["vx"][k], cell["vy"][k]
+    L = cfg["length"]
+    x = pts[:, 0] - cx
+    x -= L * np.round(x / L)  # centre the cell
+    y = pts[:, 1]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fluid = (phase == 0) | (phase == 1)
+    sub = fluid & ((np.arange(len(x)) % 2) == 0)
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    q = a1.quiver(x[sub] * 1e6, y[sub] * 1e6, vel[sub, 0], vel[sub, 1], speed[sub], cmap="viridis", scale_units="xy",
+                  angles="xy", width=0.002)
+    fig.colorbar(q, ax=a1, label="speed (m/s)")
+    mem = phase == 2
+    order = np.argsort(a["id"][mem])
+    mx, my = x[mem][order] * 1e6, y[mem][order] * 1e6
+    for ax in (a1, a2):
+        ax.plot(np.append(mx, mx[0]), np.append(my, my[0]), "r-", lw=1.2)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x - x_cell (um)")
+        ax.set_ylabel("y (um)")
+    a1.set_title(f"Velocity field, plasma and cytoplasm, t = {t * 1e3:.3g} ms (paper Fig. 7)")
+    cyto = phase == 1
+    a2.quiver(x[cyto] * 1e6, y[cyto] * 1e6, vel[cyto, 0] - vcx, vel[cyto, 1] - vcy, color="tab:blue",
+              angles="xy", width=0.003)
+    a2.set_title("Cytoplasm velocity relative to the cell")
+    a2.set_xlim(mx.min() - 0.5, mx.max() + 0.5)
+    a2.set_ylim(my.min() - 0.5, my.max() + 0.5)
+    fig.tight_layout()
+    fig.savefig(out / "velocity.png", dpi=130)
+    plt.close(fig)
+
+
+def series(cell, cfg, summary, out):
+    t = cell["time"] * 1e3
+    fig, ax = plt.subplots(2, 2, figsize=(10, 6.4))
+    ax[0, 0].plot(t, cell["vx"] * 1e3, label="cell (membrane mean)")
+    ax[0, 0].plot(t, cell["plasma_mean_vx"] * 1e3, "--", label="plasma mean")
+    ax[0, 0].plot(t, cell["plasma_max_vx"] * 1e3, ":", label="plasma max")
+    ax[0, 0].set_ylabel("x-velocity (mm/s)")
+    ax[0, 0].legend(fontsize=8)
+    ax[0, 1].plot(t, np.degrees(cell["inclination"]))
+    ax[0, 1].set_ylabel("inclination of the major axis (deg)")
+    phi = np.unwrap(cell["tagged_material_angle"])
+    ax[1, 0].plot(t, np.degrees(phi - phi[0]), label="material angle phi (measured)")
+    ks = summary.get("keller_skalak_rate_rad_per_s", 0.0)
+    if cfg["shear"] and ks:
+        ax[1, 0].plot(t, np.degrees(ks * cell["time"]), "--", label="Keller-Skalak rate")
+    ax[1, 0].set_ylabel("tagged particle 0: angle advance (deg)")
+    ax[1, 0].legend(fontsize=8)
+    ax[1, 1].plot(t, cell["deformation_index"], label="deformation index (L-W)/(L+W)")
+    if cfg["poiseuille"]:
+        ax[1, 1].plot(t, cell["rear_depth"] / cell["length"], label="rear depth / L")
+        ax[1, 1].plot(t, cell["front_depth"] / cell["length"], label="front depth / L")
+    ax[1, 1].legend(fontsize=8)
+    for a in ax.flat:
+        a.set_xlabel("time (ms)")
+    fig.tight_layout()
+    fig.savefig(out / "cell_series.png", dpi=130)
+    plt.close(fig)
+
+
+def read_case(run):
+    text = (run / "config.resolved.toml").read_text()
+    try:
+        import tomllib
+        cfg = tomllib.loads(text)
+    except ModuleNotFoundError:  # Python < 3.11
+        import toml
+        cfg = toml.loads(text)
+    return {
+        "length": cfg["domain"]["length"],
+        "width": cfg["domain"]["width"],
+        "poiseuille": cfg["drive"]["body_force"] != 0,
+        "shear": cfg["walls"]["top_velocity"] != cfg["walls"]["bottom_velocity"],
+    }
+
+
+def main(argv):
+    if len(argv) < 2:
+        sys.exit(__doc__)
+    run = Path(argv[1])
+    cfg = read_case(run)
+    cell = read_csv(run / "cell.csv")
+    mem = read_csv(run / "membrane.csv")
+    summary = json.loads((run / "summary.json").read_text())
+    t_vel = float(argv[argv.index("--velocity-time") + 1]) if "--velocity-time" in argv else (
+        3e-3 if cfg["shear"] else cell["time"][-1])
+    outlines(run, cfg, mem, run)
+    velocity(run, cfg, cell, t_vel, run)
+    series(cell, cfg, summary, run)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
