@@ -160,6 +160,74 @@ void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<
     }
 }
 
+/// Refuse input that reaches undefined behaviour in toml++ 3.3 (Debian 12's version) before it
+/// is parsed. Its is_non_ascii_horizontal_whitespace() reaches TOML_UNREACHABLE for most code
+/// points from U+00A1 (marzer/tomlplusplus issues 190 and 295, fixed upstream in PR 305); the
+/// parser asks it about every character where whitespace may occur. In valid TOML non-ASCII
+/// text appears only in strings and comments, and the parser asks inside a string only after a
+/// backslash in a multi-line basic string ("""...\). A small lexer finds those places; returns
+/// the line of the first hazard, or 0 if none.
+std::size_t findTomlppHazard(std::string_view t) {
+    enum class State { Normal, Comment, Basic, Literal, MultiBasic, MultiLiteral };
+    State st = State::Normal;
+    std::size_t line = 1;
+    const auto nonAscii = [](char c) { return static_cast<unsigned char>(c) >= 0x80; };
+    const auto at = [&t](std::size_t i, std::string_view s) { return t.substr(i, s.size()) == s; };
+    const std::size_t start = t.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a UTF-8 byte-order mark is allowed
+    for (std::size_t i = start; i < t.size(); ++i) {
+        const char c = t[i];
+        if (c == '\n') ++line;
+        switch (st) {
+            case State::Normal:
+                if (nonAscii(c)) return line;
+                if (c == '#') st = State::Comment;
+                else if (at(i, "\"\"\"")) { st = State::MultiBasic; i += 2; }
+                else if (at(i, "'''")) { st = State::MultiLiteral; i += 2; }
+                else if (c == '"') st = State::Basic;
+                else if (c == '\'') st = State::Literal;
+                break;
+            case State::Comment:
+                if (c == '\n') st = State::Normal;
+                break;
+            case State::Basic:
+                if (c == '\\') { if (i + 1 < t.size() && t[i + 1] != '\n') ++i; }
+                else if (c == '"' || c == '\n') st = State::Normal;
+                break;
+            case State::Literal:
+                if (c == '\'' || c == '\n') st = State::Normal;
+                break;
+            case State::MultiBasic:
+                if (c == '\\') {
+                    ++i;
+                    if (i >= t.size()) break;
+                    if (nonAscii(t[i])) return line;
+                    if (t[i] == ' ' || t[i] == '\t' || t[i] == '\r' || t[i] == '\n') {
+                        // Line-ending backslash: the parser skips whitespace and line breaks.
+                        while (i < t.size() && (t[i] == ' ' || t[i] == '\t' || t[i] == '\r' || t[i] == '\n')) {
+                            if (t[i] == '\n') ++line;
+                            ++i;
+                        }
+                        if (i < t.size() && nonAscii(t[i])) return line;
+                        --i;  // the loop's ++i visits t[i] next
+                    }
+                } else if (at(i, "\"\"\"")) {
+                    i += 2;
+                    for (int extra = 0; extra < 2 && i + 1 < t.size() && t[i + 1] == '"'; ++extra) ++i;
+                    st = State::Normal;
+                }
+                break;
+            case State::MultiLiteral:
+                if (at(i, "'''")) {
+                    i += 2;
+                    for (int extra = 0; extra < 2 && i + 1 < t.size() && t[i + 1] == '\''; ++extra) ++i;
+                    st = State::Normal;
+                }
+                break;
+        }
+    }
+    return 0;
+}
+
 }  // namespace
 
 std::string Bounds::describe() const {
@@ -223,6 +291,10 @@ Config::~Config() = default;
 Config Config::fromString(std::string_view text, std::string sourceName) {
     auto impl = std::make_unique<Impl>();
     impl->source = std::move(sourceName);
+    if (const std::size_t line = findTomlppHazard(text))
+        throw UserError(oneLine(impl->source) + ":" + std::to_string(line) +
+                        ": invalid TOML: non-ASCII character outside a string or comment (or right after a "
+                        "backslash in a \"\"\" string)");
     try {
         impl->input = toml::parse(text, impl->source);
     } catch (const toml::parse_error& e) {

@@ -195,6 +195,27 @@ TEST(Config, ArrayValuesAreShownWithoutTomlppsFormatter) {
               "v.toml: a.v = [2.5e-05, -9223372036854775808, nan, { x = 0.5 }]: expected a finite number, got an array");
 }
 
+TEST(Config, NonAsciiIsAcceptedInStringsAndCommentsOnly) {
+    // toml++ 3.3 reaches undefined behaviour on most non-ASCII characters where whitespace may
+    // occur (found by the fuzzer; marzer/tomlplusplus issues 190 and 295). Config refuses those
+    // places itself and accepts non-ASCII text where TOML allows it (and a byte-order mark).
+    Config ok = Config::fromString(
+        "\xEF\xBB\xBF# caf\xC3\xA9 \xCE\xBCm\na.s = \"\xC3\xA9\"\na.t = '''\xCE\xBC'''\n"
+        "a.u = \"\"\"x\\\n  y \xC3\xA9\"\"\"\n",
+        "ok.toml");
+    EXPECT_EQ(ok.string("a.s", ""), "\xC3\xA9");
+    EXPECT_EQ(ok.string("a.t", ""), "\xCE\xBC");
+    EXPECT_EQ(ok.string("a.u", ""), "xy \xC3\xA9") << "a line-ending backslash followed by ASCII is fine";
+    for (const char* bad : {"[doma\xD0\x99]\n", "a.x = 1 \xC2\xA7\n", "a.s = \"\"\"x\\\n   \xC2\xA7\"\"\"\n",
+                            "a.s = \"\"\"\\\xC3\xA9\"\"\"\n"}) {
+        const std::string msg = userErrorOf([&] { (void)Config::fromString(bad, "bad.toml"); });
+        EXPECT_TRUE(contains(msg, "invalid TOML: non-ASCII")) << "refused before toml++ sees it: " << msg;
+    }
+    const std::string msg =
+        userErrorOf([] { (void)Config::fromString("\n\na.s = \"\"\"x\\\n   \xC2\xA7\"\"\"\n", "l.toml"); });
+    EXPECT_TRUE(contains(msg, "l.toml:4:")) << "the line of the character after the skipped line break: " << msg;
+}
+
 TEST(Config, InvalidTomlNamesTheLine) {
     const std::string msg = userErrorOf([] { (void)Config::fromString("[a]\nx = 1\ny = = 2\n", "bad.toml"); });
     EXPECT_TRUE(contains(msg, "bad.toml:3: invalid TOML")) << "file and line of the syntax error: " << msg;
