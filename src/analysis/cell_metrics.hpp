@@ -40,6 +40,9 @@ public:
     CellTracker(std::int64_t firstId, std::size_t n, Real axisY) : firstId_(firstId), n_(n), axisY_(axisY) {}
 
     CellMetrics measure(const ParticleSet& ps, const Box& box, const std::vector<std::uint32_t>& indexOfId);
+    /// Major-axis direction of the last measurement (for checkpoints) and its restore.
+    Vec2 axisDirection() const noexcept { return axisDir_; }
+    void setAxisDirection(Vec2 e) noexcept { axisDir_ = e; }
     /// The ring as last measured (unwrapped, m), for outlines.
     const std::vector<Vec2>& ring() const noexcept { return ring_; }
 

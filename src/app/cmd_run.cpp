@@ -15,6 +15,7 @@ namespace {
 struct RunArgs {
     std::string caseFile;
     std::string out;
+    std::string resume;
     std::vector<std::string> sets;
     bool overwrite = false;
     bool noPlots = false;
@@ -29,8 +30,12 @@ void addRunCommand(CLI::App& app, Action& action) {
         "The run directory gets: config.resolved.toml (every default filled in), run.json (version,\n"
         "build, threads, times), frames/*.vtu + run.pvd (open in ParaView), series.csv, profile(s).csv,\n"
         "summary.json (headline metrics) and PNG figures. Nothing is written if the case is invalid.");
-    cmd->add_option("case", args->caseFile, "Case file, e.g. cases/poiseuille_startup.toml")->required();
-    cmd->add_option("--out,-o", args->out, "Output directory (must be new or empty unless --overwrite)")->required();
+    auto* caseOpt = cmd->add_option("case", args->caseFile, "Case file, e.g. cases/poiseuille_startup.toml");
+    auto* outOpt = cmd->add_option("--out,-o", args->out, "Output directory (must be new or empty unless --overwrite)");
+    auto* resumeOpt = cmd->add_option("--resume", args->resume,
+                                      "Continue the run in this directory from its last checkpoint "
+                                      "(written every output.checkpoint_interval and on Ctrl-C)");
+    resumeOpt->excludes(caseOpt)->excludes(outOpt);
     cmd->add_option("--set", args->sets, "Override a key: --set section.key=value (repeatable)");
     cmd->add_flag("--overwrite", args->overwrite, "Replace the contents of an existing output directory");
     cmd->add_option("--threads,-j", args->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
@@ -39,12 +44,16 @@ void addRunCommand(CLI::App& app, Action& action) {
         action = [args] {
             if (args->threads > 0) omp_set_num_threads(args->threads);
             scenario::RunOptions o;
+            if (args->resume.empty() && (args->caseFile.empty() || args->out.empty()))
+                throw UserError("run: a case file and --out DIR are required (or --resume DIR)");
             o.caseFile = args->caseFile;
-            o.out = args->out;
+            o.out = args->resume.empty() ? args->out : args->resume;
+            o.resume = !args->resume.empty();
             o.overrides = args->sets;
             o.overwrite = args->overwrite;
             o.threads = omp_get_max_threads();
-            o.commandLine = "rbcsph run " + args->caseFile + " --out " + args->out;
+            o.commandLine = o.resume ? "rbcsph run --resume " + args->resume
+                                     : "rbcsph run " + args->caseFile + " --out " + args->out;
             for (const auto& s : args->sets) o.commandLine += " --set " + s;
             o.scriptsDir = RBCSPH_SCRIPTS_DIR;
             o.plots = !args->noPlots;

@@ -11,7 +11,19 @@
 namespace rbcsph {
 
 /// Exit codes of the rbcsph program.
-enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitUserError = 2, kExitInstability = 3 };
+enum ExitCode : int {
+    kExitOk = 0,
+    kExitInternal = 1,
+    kExitUserError = 2,
+    kExitInstability = 3,
+    kExitInterrupted = 130,  ///< SIGINT/SIGTERM: a checkpoint was written, resume with --resume
+};
+
+/// A run stopped by SIGINT or SIGTERM after writing its checkpoint.
+class Interrupted : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 /// Bad input: the message is one line that names the file, the key, the value and the constraint.
 class UserError : public std::runtime_error {

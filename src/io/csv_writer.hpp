@@ -18,6 +18,10 @@ class CsvWriter {
 public:
     /// Creates (truncates) the file and writes the header line `name [unit],...`.
     CsvWriter(const std::filesystem::path& file, std::vector<CsvColumn> columns);
+    /// Resume: keep the existing file's header (which must match) and the rows whose first
+    /// value is <= resumeTime, drop the rest, and append after them. UserError if the file is
+    /// missing or its header differs.
+    CsvWriter(const std::filesystem::path& file, std::vector<CsvColumn> columns, Real resumeTime);
     /// Append one row; size must equal the number of columns (CHECKed). Written with 17
     /// significant digits so that values round-trip exactly.
     void row(const std::vector<Real>& values);

@@ -193,3 +193,26 @@ std::vector<Vec2> loadShape(const std::filesystem::path& file) {
 }
 
 }  // namespace rbcsph::membrane
+
+namespace rbcsph::membrane {
+
+namespace {
+/// Proper or touching intersection of segments ab and cd.
+bool segmentsCross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) noexcept {
+    const Real d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+    const Real d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
+}
+}  // namespace
+
+std::optional<std::pair<std::size_t, std::size_t>> firstSelfIntersection(std::span<const Vec2> ring) {
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 2; j < n; ++j) {
+            if (i == 0 && j == n - 1) continue;  // adjacent through the closing spring
+            if (segmentsCross(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n])) return std::pair{i, j};
+        }
+    return std::nullopt;
+}
+
+}  // namespace rbcsph::membrane

@@ -3,6 +3,8 @@
 /// shape metrics, and reading a ring back from shape.csv.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <utility>
 #include <span>
 #include <vector>
 
@@ -70,4 +72,10 @@ std::vector<Vec2> alignShape(std::span<const Vec2> ring, bool majorAxisVertical,
 /// fewer than 3 points.
 std::vector<Vec2> loadShape(const std::filesystem::path& file);
 
+}  // namespace rbcsph::membrane
+
+namespace rbcsph::membrane {
+/// First pair (i, j), i < j, of non-adjacent springs (spring k joins particles k and k+1 mod N)
+/// that cross, or nullopt for a simple polygon. O(N^2); for the run's guard (issue 6).
+std::optional<std::pair<std::size_t, std::size_t>> firstSelfIntersection(std::span<const Vec2> ring);
 }  // namespace rbcsph::membrane

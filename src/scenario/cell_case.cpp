@@ -236,137 +236,43 @@ Real stddev(const std::vector<Real>& v) {
     return v.size() > 1 ? std::sqrt(s / static_cast<Real>(v.size() - 1)) : 0.0;
 }
 
-}  // namespace
+/// Columns of cell.csv (cellRow + the two plasma speeds).
+enum CellCol : std::size_t {
+    kTime, kX, kY, kVx, kVy, kArea, kPerimeter, kLength, kWidth, kIncl, kPhi, kPolar, kDI, kRear, kFront, kSym,
+    kWrong, kCyto, kMem, kEl, kEb, kEs, kE, kPlasmaMean, kPlasmaMax
+};
 
-int runCellCase(io::Config& cfg, const RunOptions& opt) {
-    const CellCase c = parseCellCase(cfg);
-    BuiltCell bc = buildCell(c);
-    auto& b = bc.base;
-    checkStepCount(cfg, c.channel, b.params.dt);
-
-    io::prepareOutputDir(opt.out, opt.overwrite);
-    io::writeFileAtomic(opt.out / "config.resolved.toml", cfg.resolvedToml());
-    io::Json runInfo = io::buildInfoJson(opt.threads, opt.commandLine);
-    runInfo.write(opt.out / "run.json");
-
-    std::fprintf(stderr,
-                 "rbcsph: cell: %zu membrane, %zu cytoplasm, %zu plasma, %zu wall particles (%zu lattice sites "
-                 "cleared); cytoplasm fills %.4g um^2 of the %.4g um^2 enclosed\n"
-                 "rbcsph: c = %.4g m/s (%s); dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g, force %.3g, membrane "
-                 "%.3g s\n",
-                 bc.membraneCount, bc.cytoplasmCount, bc.plasmaCount, bc.wallCount, bc.removed, bc.filledArea * 1e12,
-                 bc.membraneArea * 1e12, b.soundSpeed, b.soundSpeedAuto ? "auto, Morris 1997" : "given", b.params.dt,
-                 b.dtChoice.c_str(), b.limits.cfl, b.limits.viscous, b.limits.force, bc.membraneTimeStep);
-    const Real limit = std::min(b.limits.smallest(), bc.membraneTimeStep);
-    if (b.params.dt > limit * (1 + 1e-9))
-        std::fprintf(stderr, "rbcsph: warning: time.dt = %.4g s exceeds the stability limit %.4g s\n", b.params.dt,
-                     limit);
-
-    sim::Simulation s(b.params, std::move(b.particles));
-    auto force = std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount);
-    const coupling::MembraneForce* membraneForce = force.get();
-    s.addForceTerm(std::move(force));
-    s.initialise();
-
-    RunOutput out(opt.out, c.channel.writeFrames);
-    io::CsvWriter cellCsv(opt.out / "cell.csv",
-                          {{"time", "s"},
-                           {"x", "m"},
-                           {"y", "m"},
-                           {"vx", "m/s"},
-                           {"vy", "m/s"},
-                           {"area", "m^2"},
-                           {"perimeter", "m"},
-                           {"length", "m"},
-                           {"width", "m"},
-                           {"inclination", "rad"},
-                           {"tagged_material_angle", "rad"},
-                           {"tagged_polar_angle", "rad"},
-                           {"deformation_index", "1"},
-                           {"rear_depth", "m"},
-                           {"front_depth", "m"},
-                           {"symmetry_error", "1"},
-                           {"wrong_side", "1"},
-                           {"cytoplasm_rotation", "rad/s"},
-                           {"membrane_rotation", "rad/s"},
-                           {"E_l", "J/m"},
-                           {"E_b", "J/m"},
-                           {"E_s", "J/m"},
-                           {"E", "J/m"},
-                           {"plasma_mean_vx", "m/s"},
-                           {"plasma_max_vx", "m/s"}});
-    io::CsvWriter outline(opt.out / "membrane.csv", {{"time", "s"}, {"index", "1"}, {"x", "m"}, {"y", "m"}});
-    analysis::CellTracker tracker(0, bc.membraneCount, 0.5 * c.channel.width);
-    std::vector<analysis::CellMetrics> history;
-    std::vector<Real> times, plasmaMean, plasmaMax;
-    int maxWrong = 0;
-    auto sample = [&] {
-        const auto m = tracker.measure(s.particles(), s.params().box, s.indexOfId());
-        const auto& ps = s.particles();
-        Real sum = 0, vmax = -std::numeric_limits<Real>::infinity();
-        std::size_t np = 0;
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            if (ps.phaseOf(i) == Phase::Plasma) { sum += ps.vx[i]; vmax = std::max(vmax, ps.vx[i]); ++np; }
-        auto row = cellRow(s.time(), m, membraneForce->energies());
-        row.push_back(np ? sum / static_cast<Real>(np) : 0.0);
-        row.push_back(vmax);
-        plasmaMean.push_back(row[row.size() - 2]);
-        plasmaMax.push_back(vmax);
-        cellCsv.row(row);
-        cellCsv.flush();
-        history.push_back(m);
-        times.push_back(s.time());
-        maxWrong = std::max(maxWrong, m.wrongSide);
+/// Headline metrics (summary.json) from the rows of cell.csv; time averages over the second
+/// half of the run (the settled part).
+io::Json cellSummary(const CellCase& c, const BuiltCell& bc, const sim::Simulation& s,
+                     const std::vector<std::vector<Real>>& rows) {
+    const std::size_t half = rows.size() / 2;
+    auto col = [&](CellCol k, std::size_t from) {
+        std::vector<Real> v;
+        for (std::size_t r = from; r < rows.size(); ++r) v.push_back(rows[r][k]);
+        return v;
     };
-    TimeLoop loop;
-    loop.endTime = c.channel.endTime;
-    loop.frameInterval = c.channel.outputInterval;
-    loop.sampleInterval = c.cellInterval;
-    loop.onSample = sample;
-    loop.onFrame = [&] {
-        out.frame(s);
-        std::vector<Vec2> ring;
-        gatherRing(s.particles(), s.params().box, s.indexOfId(), 0, bc.membraneCount, ring);
-        for (std::size_t k = 0; k < ring.size(); ++k)
-            outline.row({s.time(), static_cast<Real>(k), ring[k].x, ring[k].y});
-        outline.flush();
-    };
-    const double wall = runTimeLoop(s, loop, opt);
-
-    // Headline metrics over the second half of the run (the settled part).
-    const std::size_t half = history.size() / 2;
-    std::vector<Real> tt, vx, incl, phi, cyto, mem, pmean, pmax;
-    Real phiUnwrapped = 0, areaDev = 0;
-    for (std::size_t k = 0; k < history.size(); ++k) {
-        const auto& m = history[k];
-        areaDev = std::max(areaDev, std::fabs(m.area / history.front().area - 1.0));
+    Real phiUnwrapped = 0, areaDev = 0, maxWrong = 0;
+    std::vector<Real> phi, tt;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        areaDev = std::max(areaDev, std::fabs(rows[k][kArea] / rows.front()[kArea] - 1.0));
+        maxWrong = std::max(maxWrong, rows[k][kWrong]);
         if (k > 0) {  // unwrap the material angle
-            Real d = m.taggedMaterialAngle - history[k - 1].taggedMaterialAngle;
+            Real d = rows[k][kPhi] - rows[k - 1][kPhi];
             d -= 2 * std::numbers::pi * std::round(d / (2 * std::numbers::pi));
             phiUnwrapped += d;
         }
-        if (k >= half) {
-            tt.push_back(times[k]);
-            vx.push_back(m.velocity.x);
-            incl.push_back(m.inclination);
-            phi.push_back(phiUnwrapped);
-            cyto.push_back(m.cytoplasmRotation);
-            mem.push_back(m.membraneRotation);
-            pmean.push_back(plasmaMean[k]);
-            pmax.push_back(plasmaMax[k]);
-        }
+        if (k >= half) { tt.push_back(rows[k][kTime]); phi.push_back(phiUnwrapped); }
     }
-    const auto& last = history.back();
+    const auto& last = rows.back();
     const Real nu = c.channel.viscosity / c.channel.density;
     const Real W = c.channel.width;
-    const Real uMax = c.channel.bodyForce * W * W / (8 * nu);  // plasma alone, no cell
-    const Real uMean = c.channel.bodyForce * W * W / (12 * nu);
     const Real shearRate = (c.channel.topVelocity - c.channel.bottomVelocity) / W;
-    const Real a1 = 0.5 * last.length, a2 = 0.5 * last.width;
-    const Real ttRate = slope(tt, phi);                         // rad/s, material angle
-    const Real ksRate = -shearRate * a1 * a2 / (a1 * a1 + a2 * a2);  // Keller-Skalak, clockwise for +shear
-    io::Json summary;
-    summary.set("status", "ok")
+    const Real a1 = 0.5 * last[kLength], a2 = 0.5 * last[kWidth];
+    const Real ttRate = slope(tt, phi);                              // rad/s, material angle
+    const Real ksRate = -shearRate * a1 * a2 / (a1 * a1 + a2 * a2);  // Keller-Skalak; clockwise < 0
+    io::Json j;
+    j.set("status", "ok")
         .set("case", "cell")
         .set("preset", c.preset)
         .set("particles", static_cast<long long>(s.particles().size()))
@@ -377,44 +283,175 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
         .set("cleared_sites", static_cast<long long>(bc.removed))
         .set("cytoplasm_filled_area_m2", bc.filledArea)
         .set("membrane_enclosed_area_m2", bc.membraneArea)
-        .set("sound_speed_m_per_s", b.soundSpeed)
+        .set("sound_speed_m_per_s", bc.base.soundSpeed)
         .set("dt_s", s.dt())
-        .set("dt_choice", b.dtChoice)
+        .set("dt_choice", bc.base.dtChoice)
         .set("membrane_time_step_limit_s", bc.membraneTimeStep)
-        .set("max_wrong_side", maxWrong)
+        .set("max_wrong_side", static_cast<long long>(maxWrong))
         .set("max_area_change", areaDev)
-        .set("final_length_m", last.length)
-        .set("final_width_m", last.width)
-        .set("final_deformation_index", last.deformationIndex)
-        .set("final_inclination_rad", last.inclination)
-        .set("final_rear_depth_m", last.rearDepth)
-        .set("final_front_depth_m", last.frontDepth)
-        .set("final_symmetry_error", last.symmetryError)
-        .set("final_centroid_y_offset_m", last.centroid.y - 0.5 * W)
-        .set("cell_velocity_x_m_per_s", mean(vx))
-        .set("plasma_mean_vx_m_per_s", mean(pmean))
-        .set("plasma_max_vx_m_per_s", mean(pmax))
-        .set("plasma_max_speed_no_cell_m_per_s", uMax)
-        .set("plasma_mean_speed_no_cell_m_per_s", uMean)
-        .set("inclination_mean_rad", mean(incl))
-        .set("inclination_std_rad", stddev(incl))
+        .set("final_length_m", last[kLength])
+        .set("final_width_m", last[kWidth])
+        .set("final_deformation_index", last[kDI])
+        .set("final_inclination_rad", last[kIncl])
+        .set("final_rear_depth_m", last[kRear])
+        .set("final_front_depth_m", last[kFront])
+        .set("initial_rear_depth_m", rows.front()[kRear])
+        .set("final_symmetry_error", last[kSym])
+        .set("final_centroid_y_offset_m", last[kY] - 0.5 * W)
+        .set("cell_velocity_x_m_per_s", mean(col(kVx, half)))
+        .set("plasma_mean_vx_m_per_s", mean(col(kPlasmaMean, half)))
+        .set("plasma_max_vx_m_per_s", mean(col(kPlasmaMax, half)))
+        .set("plasma_max_speed_no_cell_m_per_s", c.channel.bodyForce * W * W / (8 * nu))
+        .set("plasma_mean_speed_no_cell_m_per_s", c.channel.bodyForce * W * W / (12 * nu))
+        .set("inclination_mean_rad", mean(col(kIncl, half)))
+        .set("inclination_std_rad", stddev(col(kIncl, half)))
         .set("shear_rate_per_s", shearRate)
         .set("tank_treading_rate_rad_per_s", ttRate)
         .set("keller_skalak_rate_rad_per_s", ksRate)
         .set("tank_treading_ratio", ksRate != 0 ? ttRate / ksRate : 0.0)
         .set("tagged_angle_advance_rad", phiUnwrapped)
-        .set("cytoplasm_rotation_mean_rad_per_s", mean(cyto))
-        .set("membrane_rotation_mean_rad_per_s", mean(mem))
+        .set("cytoplasm_rotation_mean_rad_per_s", mean(col(kCyto, half)))
+        .set("membrane_rotation_mean_rad_per_s", mean(col(kMem, half)));
+    return j;
+}
+
+}  // namespace
+
+int runCellCase(io::Config& cfg, const RunOptions& opt) {
+    const CellCase c = parseCellCase(cfg);
+    BuiltCell bc = buildCell(c);
+    auto& b = bc.base;
+    checkStepCount(cfg, c.channel, b.params.dt);
+    const Real limit = std::min(b.limits.smallest(), bc.membraneTimeStep);
+
+    io::Json runInfo;
+    const auto resume = startRunDirectory(cfg, opt, runInfo);
+    const io::Checkpoint* ck = resume ? &*resume : nullptr;
+
+    std::fprintf(stderr,
+                 "rbcsph: cell: %zu membrane, %zu cytoplasm, %zu plasma, %zu wall particles (%zu lattice sites "
+                 "cleared); cytoplasm fills %.4g um^2 of the %.4g um^2 enclosed\n"
+                 "rbcsph: c = %.4g m/s (%s); dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g, force %.3g, membrane "
+                 "%.3g s\n",
+                 bc.membraneCount, bc.cytoplasmCount, bc.plasmaCount, bc.wallCount, bc.removed, bc.filledArea * 1e12,
+                 bc.membraneArea * 1e12, b.soundSpeed, b.soundSpeedAuto ? "auto, Morris 1997" : "given", b.params.dt,
+                 b.dtChoice.c_str(), b.limits.cfl, b.limits.viscous, b.limits.force, bc.membraneTimeStep);
+
+    sim::Simulation s(b.params, ck ? ck->particles : std::move(b.particles));
+    auto force = std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount);
+    const coupling::MembraneForce* membraneForce = force.get();
+    s.addForceTerm(std::move(force));
+    if (ck) s.setClock(ck->time, ck->step);
+    else s.initialise();
+
+    RunOutput out(opt.out, c.channel.writeFrames, ck);
+    const std::vector<io::CsvColumn> cellColumns{{"time", "s"},
+                                                 {"x", "m"},
+                                                 {"y", "m"},
+                                                 {"vx", "m/s"},
+                                                 {"vy", "m/s"},
+                                                 {"area", "m^2"},
+                                                 {"perimeter", "m"},
+                                                 {"length", "m"},
+                                                 {"width", "m"},
+                                                 {"inclination", "rad"},
+                                                 {"tagged_material_angle", "rad"},
+                                                 {"tagged_polar_angle", "rad"},
+                                                 {"deformation_index", "1"},
+                                                 {"rear_depth", "m"},
+                                                 {"front_depth", "m"},
+                                                 {"symmetry_error", "1"},
+                                                 {"wrong_side", "1"},
+                                                 {"cytoplasm_rotation", "rad/s"},
+                                                 {"membrane_rotation", "rad/s"},
+                                                 {"E_l", "J/m"},
+                                                 {"E_b", "J/m"},
+                                                 {"E_s", "J/m"},
+                                                 {"E", "J/m"},
+                                                 {"plasma_mean_vx", "m/s"},
+                                                 {"plasma_max_vx", "m/s"}};
+    const std::vector<io::CsvColumn> outlineColumns{{"time", "s"}, {"index", "1"}, {"x", "m"}, {"y", "m"}};
+    auto openCsv = [&](const char* name, const std::vector<io::CsvColumn>& cols) {
+        return ck ? io::CsvWriter(opt.out / name, cols, ck->time) : io::CsvWriter(opt.out / name, cols);
+    };
+    io::CsvWriter cellCsv = openCsv("cell.csv", cellColumns);
+    io::CsvWriter outline = openCsv("membrane.csv", outlineColumns);
+    analysis::CellTracker tracker(0, bc.membraneCount, 0.5 * c.channel.width);
+    // Every row of cell.csv, kept for the summary (and in checkpoints, so a resumed run's
+    // summary is the uninterrupted run's).
+    std::vector<std::vector<Real>> rows;
+    if (ck) {
+        const auto& flat = checkpointArray(*ck, "cell.rows");
+        const std::size_t w = cellColumns.size();
+        for (std::size_t k = 0; k + w <= flat.size(); k += w) rows.emplace_back(flat.begin() + k, flat.begin() + k + w);
+        const auto& axis = checkpointArray(*ck, "cell.axis");
+        tracker.setAxisDirection({axis.at(0), axis.at(1)});
+    }
+    auto sample = [&] {
+        const auto m = tracker.measure(s.particles(), s.params().box, s.indexOfId());
+        const auto& ps = s.particles();
+        Real sum = 0, vmax = -std::numeric_limits<Real>::infinity();
+        std::size_t np = 0;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.phaseOf(i) == Phase::Plasma) { sum += ps.vx[i]; vmax = std::max(vmax, ps.vx[i]); ++np; }
+        auto row = cellRow(s.time(), m, membraneForce->energies());
+        row.push_back(np ? sum / static_cast<Real>(np) : 0.0);
+        row.push_back(vmax);
+        cellCsv.row(row);
+        cellCsv.flush();
+        rows.push_back(std::move(row));
+        // Guards of the cell (issue 6): no fluid on the wrong side, no self-crossing membrane.
+        if (m.wrongSide > 0)
+            throw InstabilityError("guard 'fluid crossed the membrane' at step " + std::to_string(s.stepCount()) +
+                                   ", t = " + std::to_string(s.time()) + " s: " + std::to_string(m.wrongSide) +
+                                   " fluid particles on the wrong side; reduce time.dt or raise membrane.repulsion");
+        if (const auto crossing = membrane::firstSelfIntersection(tracker.ring()))
+            throw InstabilityError("guard 'membrane self-intersection' at step " + std::to_string(s.stepCount()) +
+                                   ", t = " + std::to_string(s.time()) + " s: springs " +
+                                   std::to_string(crossing->first) + " and " + std::to_string(crossing->second) +
+                                   " (membrane particle ids) cross");
+    };
+    TimeLoop loop;
+    loop.endTime = c.channel.endTime;
+    loop.frameInterval = c.channel.outputInterval;
+    loop.sampleInterval = c.cellInterval;
+    loop.checkpointInterval = c.channel.checkpointInterval;
+    loop.onSample = sample;
+    loop.onFrame = [&] {
+        out.frame(s);
+        std::vector<Vec2> ring;
+        gatherRing(s.particles(), s.params().box, s.indexOfId(), 0, bc.membraneCount, ring);
+        for (std::size_t k = 0; k < ring.size(); ++k)
+            outline.row({s.time(), static_cast<Real>(k), ring[k].x, ring[k].y});
+        outline.flush();
+    };
+    loop.saveState = [&](io::Checkpoint& state) {
+        out.save(state);
+        std::vector<Real> flat;
+        for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
+        state.extra["cell.rows"] = std::move(flat);
+        const Vec2 axis = tracker.axisDirection();
+        state.extra["cell.axis"] = {axis.x, axis.y};
+    };
+    if (!ck && b.params.dt > limit * (1 + 1e-9)) {
+        // An unstable setting stops the run before it starts; the initial frame is on disk.
+        out.frame(s);
+        throw InstabilityError("guard 'time step above its stability limit' at step 0: time.dt = " +
+                               std::to_string(b.params.dt) + " s > " + std::to_string(limit) + " s (" +
+                               (bc.membraneTimeStep < b.limits.smallest() ? std::string("membrane")
+                                                                          : b.limits.limiting()) +
+                               " limit); use time.dt = \"auto\" or a smaller step");
+    }
+    const double wall = runTimeLoop(s, loop, opt, ck);
+
+    io::Json summary = cellSummary(c, bc, s, rows);
+    summary.set("clamped_bend_angles", membraneForce->energies().clampedAngles)
         .set("final_energy_J_per_m", membraneForce->energies().total())
-        .set("clamped_bend_angles", membraneForce->energies().clampedAngles)
         .set("timing", timingJson(s, wall, s.stepCount()));
     summary.write(opt.out / "summary.json");
     runInfo.set("end_time", io::utcNow());
     runInfo.write(opt.out / "run.json");
-    std::fprintf(stderr,
-                 "rbcsph: done in %.1f s; cell vx %.4g m/s, D.I. %.3f, inclination %.3f rad, tank-treading %.4g rad/s "
-                 "(Keller-Skalak %.4g), wrong side max %d, area change %.2e\n",
-                 wall, mean(vx), last.deformationIndex, mean(incl), ttRate, ksRate, maxWrong, areaDev);
+    std::fprintf(stderr, "rbcsph: done in %.1f s; summary in %s\n", wall, (opt.out / "summary.json").c_str());
     if (opt.plots) runPlotScript(opt.scriptsDir, "plot_cell.py", opt.out);
     return kExitOk;
 }

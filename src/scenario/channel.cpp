@@ -58,6 +58,7 @@ ChannelCase parseChannelCase(io::Config& cfg, const std::function<void(const Cha
     c.dtSafety = cfg.real("time.safety", 1.0, {0.0, 1.0, true, false});
     c.outputInterval = cfg.real("output.interval", c.endTime / 10, Bounds::positive());
     c.writeFrames = cfg.boolean("output.frames", true);
+    c.checkpointInterval = cfg.real("output.checkpoint_interval", c.outputInterval, Bounds::nonNegative());
     c.maxParticles = cfg.integer("limits.max_particles", 20'000'000, 1, 2'000'000'000);
     c.maxMemoryBytes = cfg.integer("limits.max_memory_bytes", c.maxMemoryBytes, 1, std::int64_t{1} << 50);
     c.maxSteps = cfg.integer("limits.max_steps", c.maxSteps, 1, 1'000'000'000'000'000);

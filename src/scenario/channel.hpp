@@ -32,6 +32,7 @@ struct ChannelCase {
     Real dtSafety = 1.0;         ///< time.safety: fraction of the smallest stability limit for auto
     Real outputInterval = 0;     ///< output.interval (s)
     bool writeFrames = true;     ///< output.frames: write VTU frames
+    Real checkpointInterval = 0; ///< output.checkpoint_interval (s of simulated time; 0 = none)
     long long maxParticles = 20'000'000;  ///< limits.max_particles (refused beyond)
     long long maxMemoryBytes = 8LL << 30;  ///< limits.max_memory_bytes: estimated peak memory refused beyond (B)
     long long maxSteps = 1'000'000'000;    ///< limits.max_steps: time steps refused beyond

@@ -30,10 +30,9 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
     checkStepCount(cfg, c, b.params.dt);
 
     // Everything is validated: only now touch the file system.
-    io::prepareOutputDir(opt.out, opt.overwrite);
-    io::writeFileAtomic(opt.out / "config.resolved.toml", cfg.resolvedToml());
-    io::Json runInfo = io::buildInfoJson(opt.threads, opt.commandLine);
-    runInfo.write(opt.out / "run.json");
+    io::Json runInfo;
+    const auto resume = startRunDirectory(cfg, opt, runInfo);
+    const io::Checkpoint* ck = resume ? &*resume : nullptr;
 
     const std::size_t nParticles = b.particles.size();
     std::fprintf(stderr,
@@ -47,14 +46,22 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
         std::fprintf(stderr, "rbcsph: warning: time.dt = %.4g s exceeds the %s stability limit %.4g s\n",
                      b.params.dt, b.limits.limiting().c_str(), b.limits.smallest());
 
-    sim::Simulation s(b.params, std::move(b.particles));
-    s.initialise();
-    RunOutput out(opt.out, c.writeFrames);
-    io::CsvWriter profiles(opt.out / "profiles.csv",
-                           {{"time", "s"}, {"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"count", "1"}});
+    sim::Simulation s(b.params, ck ? ck->particles : std::move(b.particles));
+    if (ck) s.setClock(ck->time, ck->step);
+    else s.initialise();
+    RunOutput out(opt.out, c.writeFrames, ck);
+    const std::vector<io::CsvColumn> profileColumns{
+        {"time", "s"}, {"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"count", "1"}};
+    io::CsvWriter profiles = ck ? io::CsvWriter(opt.out / "profiles.csv", profileColumns, ck->time)
+                                : io::CsvWriter(opt.out / "profiles.csv", profileColumns);
     const Real peak = analysis::channelPeakSpeed(c.bodyForce, c.bottomVelocity, c.topVelocity, b.nu, c.width);
     const int bins = b.across;
     std::vector<Real> times, l2, linf;
+    if (ck) {
+        times = checkpointArray(*ck, "channel.times");
+        l2 = checkpointArray(*ck, "channel.l2");
+        linf = checkpointArray(*ck, "channel.linf");
+    }
     auto sample = [&] {
         const auto p = analysis::binVelocityX(s.particles(), Phase::Plasma, 0.0, c.width, bins);
         writeProfileRows(profiles, p, c, s.time());
@@ -71,11 +78,18 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
     loop.endTime = c.endTime;
     loop.frameInterval = c.outputInterval;
     loop.sampleInterval = c.outputInterval;
+    loop.checkpointInterval = c.checkpointInterval;
     loop.onFrame = [&] {
         out.frame(s);
         sample();
     };
-    const double wall = runTimeLoop(s, loop, opt);
+    loop.saveState = [&](io::Checkpoint& ckpt) {
+        out.save(ckpt);
+        ckpt.extra["channel.times"] = times;
+        ckpt.extra["channel.l2"] = l2;
+        ckpt.extra["channel.linf"] = linf;
+    };
+    const double wall = runTimeLoop(s, loop, opt, ck);
     const Real dt = s.dt();
     const long long steps = s.stepCount();
 
@@ -125,8 +139,15 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
 }  // namespace
 
 int runCase(const RunOptions& opt) {
-    if (opt.caseFile.empty()) throw UserError("run: a case file is required (e.g. cases/poiseuille_startup.toml)");
-    io::Config cfg = io::Config::fromFile(opt.caseFile);
+    io::Config cfg = [&] {
+        if (opt.resume) {
+            // The resolved configuration of the run, every default filled in: the same case.
+            if (!opt.overrides.empty()) throw UserError("--resume: --set is not allowed (the run continues as it was)");
+            return io::Config::fromFile(opt.out / "config.resolved.toml");
+        }
+        if (opt.caseFile.empty()) throw UserError("run: a case file is required (e.g. cases/poiseuille_startup.toml)");
+        return io::Config::fromFile(opt.caseFile);
+    }();
     for (const auto& o : opt.overrides) cfg.applyOverride(o);
     const std::string kind = cfg.string("case.kind", "channel", {"channel", "cell"});
     cfg.string("case.description", "");

@@ -3,37 +3,120 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 
 #include "core/error.hpp"
+#include "io/run_dir.hpp"
 
 namespace rbcsph::scenario {
 
 namespace fs = std::filesystem;
 
-RunOutput::RunOutput(const fs::path& dir, bool frames)
-    : dir_(dir),
-      frames_(frames),
-      pvd_(dir / "run.pvd"),
-      csv_(dir / "series.csv", {{"time", "s"},
-                                {"step", "1"},
-                                {"kinetic_energy", "J/m"},
-                                {"max_speed", "m/s"},
-                                {"density_error_max", "1"},
-                                {"density_error_mean", "1"},
-                                {"momentum_x", "kg/s"},
-                                {"momentum_y", "kg/s"}}) {
-    if (frames_) fs::create_directories(dir_ / "frames");
+namespace {
+
+const std::vector<io::CsvColumn> kSeriesColumns{{"time", "s"},
+                                                {"step", "1"},
+                                                {"kinetic_energy", "J/m"},
+                                                {"max_speed", "m/s"},
+                                                {"density_error_max", "1"},
+                                                {"density_error_mean", "1"},
+                                                {"momentum_x", "kg/s"},
+                                                {"momentum_y", "kg/s"}};
+
+// The one piece of process-wide state: signal handlers can only talk through a flag. It is
+// read and cleared by the loop that installed the handlers.
+volatile std::sig_atomic_t gStopRequested = 0;
+extern "C" void requestStop(int) { gStopRequested = 1; }
+
+/// Installs SIGINT/SIGTERM handlers for the lifetime of a loop and restores the old ones.
+class StopSignals {
+public:
+    StopSignals() {
+        gStopRequested = 0;
+        oldInt_ = std::signal(SIGINT, requestStop);
+        oldTerm_ = std::signal(SIGTERM, requestStop);
+    }
+    ~StopSignals() {
+        std::signal(SIGINT, oldInt_);
+        std::signal(SIGTERM, oldTerm_);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+private:
+    void (*oldInt_)(int);
+    void (*oldTerm_)(int);
+};
+
+std::string frameName(int index) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/frame_%06d.vtu", index);
+    return name;
 }
+
+}  // namespace
+
+const std::vector<Real>& checkpointArray(const io::Checkpoint& c, const std::string& key) {
+    const auto it = c.extra.find(key);
+    if (it == c.extra.end()) throw UserError("checkpoint: missing state '" + key + "' (written by another case kind?)");
+    return it->second;
+}
+
+io::Checkpoint loadRunCheckpoint(const fs::path& dir) {
+    const fs::path latest = dir / "checkpoint.bin";
+    try {
+        return io::readCheckpoint(latest);
+    } catch (const UserError& e) {
+        const fs::path prev = latest.string() + ".prev";
+        if (!fs::exists(prev)) throw;
+        std::fprintf(stderr, "rbcsph: warning: %s; resuming from the previous checkpoint %s\n", e.what(),
+                     prev.c_str());
+        return io::readCheckpoint(prev);
+    }
+}
+
+std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const RunOptions& opt, io::Json& runInfo) {
+    runInfo = io::buildInfoJson(opt.threads, opt.commandLine);
+    if (opt.resume) {
+        auto c = loadRunCheckpoint(opt.out);
+        runInfo.set("resumed_from_time", c.time).set("resumed_from_step", c.step);
+        runInfo.write(opt.out / "run.json");
+        std::fprintf(stderr, "rbcsph: resuming %s at step %lld, t = %.6g s\n", opt.out.c_str(), c.step, c.time);
+        return c;
+    }
+    io::prepareOutputDir(opt.out, opt.overwrite);
+    io::writeFileAtomic(opt.out / "config.resolved.toml", cfg.resolvedToml());
+    runInfo.write(opt.out / "run.json");
+    return std::nullopt;
+}
+
+RunOutput::RunOutput(const fs::path& dir, bool frames, const io::Checkpoint* resume)
+    : dir_(dir), frames_(frames), pvd_(dir / "run.pvd") {
+    if (frames_) fs::create_directories(dir_ / "frames");
+    if (!resume) {
+        csv_ = std::make_unique<io::CsvWriter>(dir / "series.csv", kSeriesColumns);
+        return;
+    }
+    csv_ = std::make_unique<io::CsvWriter>(dir / "series.csv", kSeriesColumns, resume->time);
+    frameTimes_ = checkpointArray(*resume, "output.frame_times");
+    frameIndex_ = static_cast<int>(frameTimes_.size());
+    std::vector<std::pair<Real, std::string>> entries;
+    if (frames_)
+        for (int i = 0; i < frameIndex_; ++i) entries.emplace_back(frameTimes_[static_cast<std::size_t>(i)], frameName(i));
+    pvd_.setEntries(entries);
+}
+
+void RunOutput::save(io::Checkpoint& c) const { c.extra["output.frame_times"] = frameTimes_; }
 
 void RunOutput::frame(const sim::Simulation& s) {
     if (frames_) {
-        char name[64];
-        std::snprintf(name, sizeof name, "frames/frame_%06d.vtu", frameIndex_);
+        const std::string name = frameName(frameIndex_);
         io::writeVtu(dir_ / name, s.particles(), s.time());
         pvd_.add(s.time(), name);
     }
+    frameTimes_.push_back(s.time());
     ++frameIndex_;
     series(s);
 }
@@ -55,33 +138,66 @@ void RunOutput::series(const sim::Simulation& s) {
         py += ps.mass[i] * ps.vy[i];
         ++nf;
     }
-    csv_.row({s.time(), static_cast<Real>(s.stepCount()), ke, vmax, emax, nf ? esum / static_cast<Real>(nf) : 0.0, px, py});
-    csv_.flush();
+    csv_->row({s.time(), static_cast<Real>(s.stepCount()), ke, vmax, emax, nf ? esum / static_cast<Real>(nf) : 0.0, px,
+               py});
+    csv_->flush();
 }
 
-double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt) {
+double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt, const io::Checkpoint* resume) {
     const Real dt = s.dt();
     const auto steps = static_cast<long long>(std::ceil(loop.endTime / dt - 1e-6));
-    const Real perFrame = loop.frameInterval / dt, perSample = loop.sampleInterval / dt;
-    auto nextOf = [](Real per, long long no, long long k) {
-        return std::max(k + 1, static_cast<long long>(std::llround(per * static_cast<Real>(no))));
+    auto schedule = [dt](Real interval, long long no, long long k) {
+        if (interval <= 0) return std::numeric_limits<long long>::max();
+        return std::max(k + 1, static_cast<long long>(std::llround(interval / dt * static_cast<Real>(no))));
     };
-    long long frameNo = 1, sampleNo = 1;
-    long long nextFrame = nextOf(perFrame, 1, 0), nextSample = nextOf(perSample, 1, 0);
-    if (loop.onFrame) loop.onFrame();
-    if (loop.onSample) loop.onSample();
+    long long frameNo = 1, sampleNo = 1, ckptNo = 1, k0 = 0;
+    if (resume) {
+        const auto& counters = checkpointArray(*resume, "loop.counters");
+        frameNo = static_cast<long long>(counters.at(0));
+        sampleNo = static_cast<long long>(counters.at(1));
+        ckptNo = static_cast<long long>(counters.at(2));
+        k0 = resume->step;
+    } else {
+        if (loop.onFrame) loop.onFrame();
+        if (loop.onSample) loop.onSample();
+    }
+    long long nextFrame = schedule(loop.frameInterval, frameNo, k0);
+    long long nextSample = schedule(loop.sampleInterval, sampleNo, k0);
+    long long nextCkpt = schedule(loop.checkpointInterval, ckptNo, k0);
+
+    auto writeCheckpoint = [&] {
+        io::Checkpoint c;
+        c.time = s.time();
+        c.step = s.stepCount();
+        c.particles = s.particles();
+        c.extra["loop.counters"] = {static_cast<Real>(frameNo), static_cast<Real>(sampleNo), static_cast<Real>(ckptNo)};
+        if (loop.saveState) loop.saveState(c);
+        io::writeCheckpoint(opt.out / "checkpoint.bin", c);
+    };
+
+    StopSignals signals;
     const auto t0 = std::chrono::steady_clock::now();
     auto lastReport = t0;
     try {
-        for (long long k = 1; k <= steps; ++k) {
+        for (long long k = k0 + 1; k <= steps; ++k) {
             s.step();
             if (k == nextSample || k == steps) {
                 if (loop.onSample) loop.onSample();
-                nextSample = nextOf(perSample, ++sampleNo, k);
+                nextSample = schedule(loop.sampleInterval, ++sampleNo, k);
             }
             if (k == nextFrame || k == steps) {
                 if (loop.onFrame) loop.onFrame();
-                nextFrame = nextOf(perFrame, ++frameNo, k);
+                nextFrame = schedule(loop.frameInterval, ++frameNo, k);
+            }
+            if (k == nextCkpt) {
+                ++ckptNo;  // counted before writing: a resumed run schedules the next one
+                writeCheckpoint();
+                nextCkpt = schedule(loop.checkpointInterval, ckptNo, k);
+            }
+            if (gStopRequested) {
+                writeCheckpoint();
+                throw Interrupted("interrupted at step " + std::to_string(k) + ", t = " + std::to_string(s.time()) +
+                                  " s; checkpoint written, continue with: rbcsph run --resume " + opt.out.string());
             }
             const auto now = std::chrono::steady_clock::now();
             if (opt.progress && std::chrono::duration<double>(now - lastReport).count() > 0.5) {

@@ -1,12 +1,16 @@
 #pragma once
-/// \file Output shared by every case: VTU frames + run.pvd, series.csv, run.json, the resolved
-/// config, and the end-of-run timing block of summary.json.
+/// \file What every case shares: the run directory's frames (VTU + run.pvd) and series.csv,
+/// the step loop with frames, samples, progress, checkpoints and guards, resuming a run from
+/// its checkpoint, timing for summary.json, and the figure scripts.
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "io/checkpoint.hpp"
+#include "io/config.hpp"
 #include "io/csv_writer.hpp"
 #include "io/json_writer.hpp"
 #include "io/vtk_writer.hpp"
@@ -16,10 +20,11 @@ namespace rbcsph::scenario {
 
 /// How the app asked for a run.
 struct RunOptions {
-    std::filesystem::path caseFile;     ///< empty: built-in defaults (where a case has them)
+    std::filesystem::path caseFile;     ///< the case (not used with resume)
     std::filesystem::path out;
     std::vector<std::string> overrides; ///< "section.key=value"
     bool overwrite = false;
+    bool resume = false;                ///< continue the run in `out` from its checkpoint
     int threads = 1;
     std::string commandLine;
     std::string scriptsDir;             ///< where the plot scripts live
@@ -28,36 +33,56 @@ struct RunOptions {
     std::function<void(double, double)> progress;
 };
 
+/// The checkpoint a resumed run starts from: DIR/checkpoint.bin, or DIR/checkpoint.bin.prev
+/// when the newest is unreadable (with a warning naming what was wrong). UserError if neither.
+io::Checkpoint loadRunCheckpoint(const std::filesystem::path& dir);
+
+/// Start a run's directory: a new run validates nothing more but creates `opt.out` (refusing a
+/// non-empty one unless overwrite) and writes config.resolved.toml and run.json; a resumed run
+/// loads its checkpoint (returned). Call only after the whole case is validated.
+std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const RunOptions& opt, io::Json& runInfo);
+
 /// Frames (frames/frame_NNNNNN.vtu listed in run.pvd) and series.csv.
 class RunOutput {
 public:
-    RunOutput(const std::filesystem::path& dir, bool frames);
+    /// New run, or (resume) continue after the frames and series rows up to `resume->time`.
+    RunOutput(const std::filesystem::path& dir, bool frames, const io::Checkpoint* resume = nullptr);
     /// Write a frame of the current state (if frames are on) and a series row.
     void frame(const sim::Simulation& s);
     /// Series row: time, kinetic energy, max speed, density error, momentum.
     void series(const sim::Simulation& s);
     int frameCount() const { return frameIndex_; }
+    /// Counters to keep in a checkpoint.
+    void save(io::Checkpoint& c) const;
 
 private:
     std::filesystem::path dir_;
     bool frames_;
     io::PvdWriter pvd_;
-    io::CsvWriter csv_;
+    std::unique_ptr<io::CsvWriter> csv_;
     int frameIndex_ = 0;
+    std::vector<Real> frameTimes_;
 };
 
 /// The step loop of a run: frames every `frameInterval`, samples every `sampleInterval` (both
-/// also at t = 0 and at the end), progress, and on an instability the failing state written to
-/// failed_state.vtu and summary.json marked "unstable" before the error goes on (exit code 3).
+/// also at t = 0 and at the end), checkpoints every `checkpointInterval` (0: none) and when
+/// SIGINT/SIGTERM arrives (then Interrupted is thrown, exit code 130), progress, and on an
+/// instability the failing state written to failed_state.vtu and summary.json marked
+/// "unstable" before the error goes on (exit code 3).
 struct TimeLoop {
     Real endTime = 0;
     Real frameInterval = 0;
     Real sampleInterval = 0;
+    Real checkpointInterval = 0;
     std::function<void()> onFrame;
     std::function<void()> onSample;
+    /// Add the case's own state (histories, trackers) to a checkpoint being written.
+    std::function<void(io::Checkpoint&)> saveState;
 };
-/// Returns the wall-clock seconds spent stepping.
-double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt);
+/// Returns the wall-clock seconds spent stepping. With `resume`, the loop continues after the
+/// checkpoint's step (the simulation must already hold its state).
+double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt,
+                   const io::Checkpoint* resume = nullptr);
 
 /// Timing and throughput for summary.json: wall seconds, steps, particle-steps/s, per phase.
 io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long steps);
@@ -65,7 +90,10 @@ io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long step
 /// Run `/usr/bin/python3 SCRIPT DIR`; warn (not fail) if python/matplotlib are missing.
 void runPlotScript(const std::string& scriptsDir, const std::string& script, const std::filesystem::path& dir);
 
-/// Run the case named by its [case] kind. Returns the exit code.
+/// Run the case named by its [case] kind (or resume the run in opt.out). Returns the exit code.
 int runCase(const RunOptions& opt);
+
+/// A named array from a checkpoint's extra state; UserError if missing.
+const std::vector<Real>& checkpointArray(const io::Checkpoint& c, const std::string& key);
 
 }  // namespace rbcsph::scenario
