@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "core/build_info.hpp"
 #include "core/error.hpp"
 
 namespace {
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
         "Exit codes: 0 ok, 1 internal error, 2 bad input, 3 unstable run.",
         "rbcsph"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", std::string("rbcsph ") + "0.1.0");
+    app.set_version_flag("--version", std::string("rbcsph ") + build::kVersion + " (" + build::kGitCommit + ")");
     app::Action action;
     app::addRunCommand(app, action);
     app::addRelaxCommand(app, action);
@@ -46,6 +47,9 @@ int main(int argc, char** argv) {
     } catch (const UserError& e) {
         std::fprintf(stderr, "rbcsph: error: %s\n", oneLine(e.what()).c_str());
         return kExitUserError;
+    } catch (const Interrupted& e) {
+        std::fprintf(stderr, "rbcsph: %s\n", e.what());
+        return kExitInterrupted;
     } catch (const InstabilityError& e) {
         std::fprintf(stderr, "rbcsph: unstable run: %s\n", oneLine(e.what()).c_str());
         return kExitInstability;
