@@ -14,5 +14,7 @@ using Action = std::function<int()>;
 void addRunCommand(CLI::App& app, Action& action);
 /// `rbcsph relax [CASE.toml] --out DIR [...]`: the membrane rest shape (paper section 2.1).
 void addRelaxCommand(CLI::App& app, Action& action);
+/// `rbcsph bench [--problems ...] [--threads 1,2] [--json FILE]`: whole-step benchmarks.
+void addBenchCommand(CLI::App& app, Action& action);
 
 }  // namespace rbcsph::app

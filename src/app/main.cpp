@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     app::Action action;
     app::addRunCommand(app, action);
     app::addRelaxCommand(app, action);
+    app::addBenchCommand(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

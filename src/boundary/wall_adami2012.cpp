@@ -2,8 +2,27 @@
 
 namespace rbcsph::boundary {
 
+namespace {
+/// Shared by both neighbour structures: the wall loop over `Neighbours::forEachNeighbor`.
+template <class Neighbours>
+void updateWalls(ParticleSet& ps, const Neighbours& cells, const sph::FluidForces& fluid,
+                 const std::array<Vec2, kPhaseCount>& bodyForce);
+}  // namespace
+
 void updateWallsAdami2012(ParticleSet& ps, const neighbor::CellList& cells, const sph::FluidForces& fluid,
                           const std::array<Vec2, kPhaseCount>& bodyForce) {
+    updateWalls(ps, cells, fluid, bodyForce);
+}
+
+void updateWallsAdami2012(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                          const std::array<Vec2, kPhaseCount>& bodyForce) {
+    updateWalls(ps, list, fluid, bodyForce);
+}
+
+namespace {
+template <class Neighbours>
+void updateWalls(ParticleSet& ps, const Neighbours& cells, const sph::FluidForces& fluid,
+                 const std::array<Vec2, kPhaseCount>& bodyForce) {
     const std::size_t n = ps.size();
     const auto wall = static_cast<std::int32_t>(Phase::Wall);
     const auto& kern = fluid.kernel();
@@ -38,5 +57,7 @@ void updateWallsAdami2012(ParticleSet& ps, const neighbor::CellList& cells, cons
         }
     }
 }
+
+}  // namespace
 
 }  // namespace rbcsph::boundary

@@ -18,5 +18,8 @@ namespace rbcsph::boundary {
 /// Update p, rho, wvx, wvy of every wall particle. Fluid pressures must be current.
 void updateWallsAdami2012(ParticleSet& ps, const neighbor::CellList& cells, const sph::FluidForces& fluid,
                           const std::array<Vec2, kPhaseCount>& bodyForce);
+/// The same over a StripList valid for the current positions.
+void updateWallsAdami2012(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                          const std::array<Vec2, kPhaseCount>& bodyForce);
 
 }  // namespace rbcsph::boundary

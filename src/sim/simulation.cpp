@@ -29,7 +29,7 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
 void Simulation::addForceTerm(std::unique_ptr<ForceTerm> term) { terms_.push_back(std::move(term)); }
 
 void Simulation::initialise() {
-    reorderByCell();
+    rebuildNeighbours();
     computeForces();
     checkGuards();
 }
@@ -43,7 +43,12 @@ void Simulation::step() {
     }
     time_ += dt;
     ++step_;
-    if (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0) reorderByCell();
+    {
+        ScopedTimer t(timers_, tNeighbours_);
+        if (list_.needsRebuild(ps_.x, ps_.y) ||
+            (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0))
+            rebuildNeighbours();
+    }
     computeForces();
     {
         ScopedTimer t(timers_, tIntegrate_);
@@ -53,30 +58,37 @@ void Simulation::step() {
     checkGuards();
 }
 
-void Simulation::reorderByCell() {
-    ScopedTimer t(timers_, tNeighbours_);
-    cells_.build(params_.box, fluid_.kernel().support(), ps_.x, ps_.y);
-    ps_.permute(cells_.order());
+void Simulation::rebuildNeighbours() {
+    const Real cutoff = fluid_.kernel().support();
+    const Real skin = params_.skinFraction * cutoff;
+    ps_.permute(list_.sortOrder(params_.box, cutoff, skin, ps_.x, ps_.y));
     for (std::size_t i = 0; i < ps_.size(); ++i)
         indexOfId_[static_cast<std::size_t>(ps_.id[i])] = static_cast<std::uint32_t>(i);
+    list_.build(params_.box, cutoff, skin, ps_.x, ps_.y);
+    ++rebuilds_;
+    cellsStep_ = -1;
+}
+
+const neighbor::CellList& Simulation::cells() const {
+    if (cellsStep_ != step_) {
+        cells_.build(params_.box, fluid_.kernel().support(), ps_.x, ps_.y);
+        cellsStep_ = step_;
+    }
+    return cells_;
 }
 
 void Simulation::computeForces() {
-    {
-        ScopedTimer t(timers_, tNeighbours_);
-        cells_.build(params_.box, fluid_.kernel().support(), ps_.x, ps_.y);
-    }
     {
         ScopedTimer t(timers_, tPressure_);
         fluid_.computePressure(ps_);
     }
     {
         ScopedTimer t(timers_, tWalls_);
-        boundary::updateWallsAdami2012(ps_, cells_, fluid_, params_.bodyForce);
+        boundary::updateWallsAdami2012(ps_, list_, fluid_, params_.bodyForce);
     }
     {
         ScopedTimer t(timers_, tFluid_);
-        fluid_.computeRates(ps_, cells_);
+        fluid_.computeRates(ps_, list_);
         const std::size_t n = ps_.size();
         const auto& g = params_.bodyForce;
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)

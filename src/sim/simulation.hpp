@@ -13,6 +13,7 @@
 #include "core/particles.hpp"
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
+#include "neighbor/strip_list.hpp"
 #include "sph/fluid_forces.hpp"
 
 namespace rbcsph::sim {
@@ -23,7 +24,12 @@ struct SimulationParams {
     /// Body-force acceleration per phase (m/s^2); a pressure gradient -dp/dx = rho0 * F.
     std::array<Vec2, kPhaseCount> bodyForce{};
     Real dt = 0;                ///< time step (s)
-    int reorderInterval = 50;   ///< steps between sorting particles by cell (0: never)
+    /// Neighbour ranges (neighbor::StripList) are built with a skin of skinFraction x the
+    /// kernel support and rebuilt, with the particles sorted again, when a particle has moved
+    /// more than half the skin.
+    Real skinFraction = 0.05;
+    /// Also rebuild (and sort) at least every this many steps (0: only on displacement).
+    int reorderInterval = 0;
     /// Guards (checked each step): density must stay within [1-band, 1+band] rho0.
     Real densityBand = 0.5;
 };
@@ -46,7 +52,12 @@ public:
     const ParticleSet& particles() const noexcept { return ps_; }
     ParticleSet& particles() noexcept { return ps_; }
     const std::vector<std::uint32_t>& indexOfId() const noexcept { return indexOfId_; }
-    const neighbor::CellList& cells() const noexcept { return cells_; }
+    /// A cell list (cutoff = kernel support) on the current positions, built on first request
+    /// after each step (for analysis; the step itself uses `neighbours()`). Not thread-safe.
+    const neighbor::CellList& cells() const;
+    const neighbor::StripList& neighbours() const noexcept { return list_; }
+    /// Neighbour-list builds so far (the first one in initialise()).
+    long long neighbourBuilds() const noexcept { return rebuilds_; }
     const Timers& timers() const noexcept { return timers_; }
     Timers& timers() noexcept { return timers_; }
     /// Restore time and step count (checkpoint restart).
@@ -58,11 +69,13 @@ public:
 
 private:
     void computeForces();
-    void reorderByCell();
+    void rebuildNeighbours();
 
     SimulationParams params_;
     ParticleSet ps_;
-    neighbor::CellList cells_;
+    neighbor::StripList list_;
+    mutable neighbor::CellList cells_;
+    mutable long long cellsStep_ = -1;
     sph::FluidForces fluid_;
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
@@ -70,6 +83,7 @@ private:
     std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_;
     Real time_ = 0;
     long long step_ = 0;
+    long long rebuilds_ = 0;
 };
 
 }  // namespace rbcsph::sim

@@ -15,6 +15,7 @@
 
 #include "core/particles.hpp"
 #include "neighbor/cell_list.hpp"
+#include "neighbor/strip_list.hpp"
 #include "sph/eos.hpp"
 #include "sph/kernel.hpp"
 #include "sph/repulsion_monaghan1994.hpp"
@@ -55,11 +56,20 @@ public:
     /// Precondition: pressures are current, the cell list was built on the current positions
     /// with cutoff >= 2h.
     void computeRates(ParticleSet& ps, const neighbor::CellList& cells);
+    /// The same sums over a StripList (the Simulation's path): per-particle quantities once,
+    /// then a branch-free loop over contiguous candidate ranges (AVX-512 where the build has it:
+    /// square root and divisions by hardware estimates refined by two Newton steps, i.e. to
+    /// round-off). Precondition: the list is valid for the current positions (no particle moved
+    /// more than skin/2 since its build) with cutoff >= 2h.
+    void computeRates(ParticleSet& ps, const neighbor::StripList& list);
 
 private:
     FluidParams params_;
     CubicSpline2D kernel_;
     std::vector<Real> pOverRho2_, invRho_, mu_;
+    // Per particle j, for the pair loop: viscous velocity (walls: Adami's extrapolated one),
+    // m p/rho^2, m/rho, mu m/rho.
+    std::vector<Real> vvx_, vvy_, mP_, mRho_, muMRho_;
 };
 
 }  // namespace rbcsph::sph

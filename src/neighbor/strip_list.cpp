@@ -1,0 +1,134 @@
+#include "neighbor/strip_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.hpp"
+
+namespace rbcsph::neighbor {
+
+namespace {
+int stripOf(Real y, const Box& box, Real height, int strips) {
+    const int s = static_cast<int>(std::floor((y - box.ylo) / height));
+    return std::clamp(s, 0, strips - 1);
+}
+}  // namespace
+
+std::vector<std::uint32_t> StripList::sortOrder(const Box& box, Real cutoff, Real skin, const std::vector<Real>& x,
+                                                const std::vector<Real>& y) {
+    RBCSPH_CHECK_GT(cutoff, 0.0);
+    RBCSPH_CHECK_GE(skin, 0.0);
+    RBCSPH_CHECK_EQ(x.size(), y.size());
+    const Real R = cutoff + skin;
+    const Real height = R / 3.0;
+    const int strips = std::max(1, static_cast<int>(std::ceil(box.ly() / height)));
+    const std::size_t n = x.size();
+    // Counting sort by strip (stable), then by x within each strip (ties: old index).
+    key_.resize(n);
+    std::vector<std::uint32_t> start(static_cast<std::size_t>(strips) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        key_[i] = static_cast<std::uint32_t>(stripOf(y[i], box, height, strips));
+        ++start[key_[i] + 1];
+    }
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::vector<std::uint32_t> order(n), fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[key_[i]]++] = static_cast<std::uint32_t>(i);
+    for (int s = 0; s < strips; ++s)
+        std::sort(order.begin() + start[static_cast<std::size_t>(s)], order.begin() + start[static_cast<std::size_t>(s) + 1],
+                  [&](std::uint32_t a, std::uint32_t b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+    return order;
+}
+
+void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<Real>& x, const std::vector<Real>& y) {
+    RBCSPH_CHECK_GT(cutoff, 0.0);
+    RBCSPH_CHECK_GE(skin, 0.0);
+    RBCSPH_CHECK_EQ(x.size(), y.size());
+    box_ = box;
+    cutoff_ = cutoff;
+    skin_ = skin;
+    const Real R = cutoff + skin;
+    const Real lx = box.lx();
+    // The main window and its periodic image must not overlap.
+    RBCSPH_CHECK_GT(lx, 2.0 * R);
+    stripHeight_ = R / 3.0;
+    strips_ = std::max(1, static_cast<int>(std::ceil(box.ly() / stripHeight_)));
+    const std::size_t n = x.size();
+    // Strip starts (the particles are sorted by strip, then x).
+    stripStart_.assign(static_cast<std::size_t>(strips_) + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++stripStart_[static_cast<std::size_t>(stripOf(y[i], box, stripHeight_, strips_)) + 1];
+    std::partial_sum(stripStart_.begin(), stripStart_.end(), stripStart_.begin());
+    for (int s = 0; s < strips_; ++s) {
+        const std::uint32_t b = stripStart_[static_cast<std::size_t>(s)], e = stripStart_[static_cast<std::size_t>(s) + 1];
+        for (std::uint32_t k = b; k + 1 < e; ++k) RBCSPH_CHECK_LE(x[k], x[k + 1]);
+    }
+    ranges_.assign(n * kMaxRanges, Range{});
+    count_.assign(n, 0);
+    nearEdge_.assign(n, 0);
+    const Real* xs = x.data();
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        const Real xi = x[i], yi = y[i];
+        Range* out = &ranges_[i * kMaxRanges];
+        int c = 0;
+        const int s0 = stripOf(yi - R, box, stripHeight_, strips_);
+        const int s1 = stripOf(yi + R, box, stripHeight_, strips_);
+        for (int s = s0; s <= s1; ++s) {
+            // Nearest distance from yi to the strip (its members lie inside it at build; the
+            // first and last strips also hold anything clamped into them, so they reach out).
+            const Real lo = s == 0 ? -HUGE_VAL : box.ylo + s * stripHeight_;
+            const Real hi = s == strips_ - 1 ? HUGE_VAL : box.ylo + (s + 1) * stripHeight_;
+            const Real dy = yi < lo ? lo - yi : (yi > hi ? yi - hi : 0.0);
+            if (dy >= R) continue;
+            const Real chord = std::sqrt(R * R - dy * dy);
+            const std::uint32_t b = stripStart_[static_cast<std::size_t>(s)];
+            const std::uint32_t e = stripStart_[static_cast<std::size_t>(s) + 1];
+            auto window = [&](Real a, Real z) {  // indices of the strip with a <= x <= z
+                const auto* first = std::lower_bound(xs + b, xs + e, a);
+                const auto* last = std::upper_bound(first, xs + e, z);
+                if (first < last)
+                    out[c++] = Range{static_cast<std::uint32_t>(first - xs), static_cast<std::uint32_t>(last - xs)};
+            };
+            const Real a = xi - chord, z = xi + chord;
+            if (a < box.xlo) {  // wraps below: [xlo, z] and the image [a + lx, xhi)
+                window(box.xlo, z);
+                window(a + lx, box.xhi);
+            } else if (z >= box.xhi) {  // wraps above
+                window(box.xlo, z - lx);
+                window(a, box.xhi);
+            } else {
+                window(a, z);
+            }
+        }
+        count_[i] = static_cast<std::uint8_t>(c);
+        // Near the periodic edge now or after moving skin/2: distances need the minimum image.
+        nearEdge_[i] = (xi - R - skin < box.xlo || xi + R + skin >= box.xhi) ? 1 : 0;
+    }
+    x0_ = x;
+    y0_ = y;
+}
+
+bool StripList::needsRebuild(const std::vector<Real>& x, const std::vector<Real>& y) const {
+    const std::size_t n = x.size();
+    if (n != x0_.size() || n == 0) return true;
+    const Real lim2 = 0.25 * skin_ * skin_;
+    const Real lx = box_.lx(), invLx = 1.0 / lx;
+    Real worst = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        Real dx = x[i] - x0_[i];
+        dx -= lx * std::nearbyint(dx * invLx);
+        const Real dy = y[i] - y0_[i];
+        worst = std::max(worst, dx * dx + dy * dy);
+    }
+    return !(worst <= lim2);
+}
+
+std::size_t StripList::candidateCount() const {
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < count_.size(); ++i)
+        for (std::uint32_t k = 0; k < count_[i]; ++k) c += ranges(i)[k].end - ranges(i)[k].begin;
+    return c;
+}
+
+}  // namespace rbcsph::neighbor

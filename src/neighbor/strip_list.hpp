@@ -1,0 +1,86 @@
+#pragma once
+/// \file Neighbour ranges with a skin (a Verlet list made of contiguous index ranges), periodic
+/// along x.
+///
+/// Particles are sorted into horizontal strips (height `R/3`, R = cutoff + skin) and by x
+/// within each strip (`sortOrder`; the caller permutes its particles by it). For each particle
+/// i and each strip within R, the particles of the strip whose x lies within the chord of the
+/// circle of radius R over that strip form one contiguous index range (two where the window
+/// wraps around the periodic x boundary). Every particle within R of i at build time is in a
+/// range of i, so while no particle has moved more than skin/2 since the build
+/// (`needsRebuild`), every pair closer than the cutoff is found. About 1.3 candidates per real
+/// neighbour, read with unit stride (no index lists): loops over a range vectorise.
+///
+/// Distances are minimum images along x for particles flagged `nearEdge` (within R + skin of
+/// the periodic boundary at build time), so particles may wrap across x between builds.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/types.hpp"
+
+namespace rbcsph::neighbor {
+
+class StripList {
+public:
+    /// Contiguous candidates [begin, end) of one particle.
+    struct Range {
+        std::uint32_t begin = 0, end = 0;
+    };
+    /// Strips within R of a particle (at most 7 for height R/3), each wrapping at most once.
+    static constexpr int kMaxRanges = 16;
+
+    /// Permutation new[k] = old[order[k]] sorting by strip, then x, then old index (cutoff,
+    /// skin in m). Call before `build`, and permute the particles by it.
+    std::vector<std::uint32_t> sortOrder(const Box& box, Real cutoff, Real skin, const std::vector<Real>& x,
+                                         const std::vector<Real>& y);
+    /// Build the ranges for particles already in `sortOrder` order; remember the positions.
+    void build(const Box& box, Real cutoff, Real skin, const std::vector<Real>& x, const std::vector<Real>& y);
+    /// True if some particle moved more than skin/2 since the build (or nothing was built, or
+    /// the particle count changed).
+    bool needsRebuild(const std::vector<Real>& x, const std::vector<Real>& y) const;
+
+    Real cutoff() const noexcept { return cutoff_; }
+    Real skin() const noexcept { return skin_; }
+    const Box& box() const noexcept { return box_; }
+    std::size_t size() const noexcept { return count_.size(); }
+    std::uint32_t rangeCount(std::size_t i) const noexcept { return count_[i]; }
+    const Range* ranges(std::size_t i) const noexcept { return &ranges_[i * kMaxRanges]; }
+    /// True if distances from i need the minimum image along x.
+    bool nearEdge(std::size_t i) const noexcept { return nearEdge_[i] != 0; }
+    /// Total candidates over all particles (for the benchmarks).
+    std::size_t candidateCount() const;
+
+    /// Visit every j != i with 0 < |r_i - r_j|^2 < cutoff^2 (minimum image along x), in a
+    /// fixed order: f(j, dx, dy, r2) with (dx, dy) = r_i - r_j.
+    template <class F>
+    void forEachNeighbor(std::size_t i, const Real* x, const Real* y, F&& f) const {
+        const Real xi = x[i], yi = y[i];
+        const Real rc2 = cutoff_ * cutoff_;
+        const bool wrap = nearEdge_[i] != 0;
+        const Real lx = box_.lx(), invLx = 1.0 / lx;
+        const Range* r = ranges(i);
+        for (std::uint32_t k = 0; k < count_[i]; ++k)
+            for (std::uint32_t j = r[k].begin; j < r[k].end; ++j) {
+                Real dx = xi - x[j];
+                if (wrap) dx -= lx * std::nearbyint(dx * invLx);
+                const Real dy = yi - y[j];
+                const Real r2 = dx * dx + dy * dy;
+                if (r2 < rc2 && r2 > 0) f(j, dx, dy, r2);
+            }
+    }
+
+private:
+    Box box_{};
+    Real cutoff_ = 0, skin_ = 0;
+    Real stripHeight_ = 0;
+    int strips_ = 0;
+    std::vector<std::uint32_t> stripStart_;  ///< first index of each strip (+ end)
+    std::vector<Range> ranges_;              ///< kMaxRanges per particle
+    std::vector<std::uint8_t> count_, nearEdge_;
+    std::vector<Real> x0_, y0_;              ///< positions at build
+    std::vector<std::uint32_t> key_;
+};
+
+}  // namespace rbcsph::neighbor
