@@ -433,15 +433,9 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
         const Vec2 axis = tracker.axisDirection();
         state.extra["cell.axis"] = {axis.x, axis.y};
     };
-    if (!ck && b.params.dt > limit * (1 + 1e-9)) {
-        // An unstable setting stops the run before it starts; the initial frame is on disk.
-        out.frame(s);
-        throw InstabilityError("guard 'time step above its stability limit' at step 0: time.dt = " +
-                               std::to_string(b.params.dt) + " s > " + std::to_string(limit) + " s (" +
-                               (bc.membraneTimeStep < b.limits.smallest() ? std::string("membrane")
-                                                                          : b.limits.limiting()) +
-                               " limit); use time.dt = \"auto\" or a smaller step");
-    }
+    if (!ck)
+        guardTimeStep(b.params.dt, limit, bc.membraneTimeStep < b.limits.smallest() ? "membrane" : b.limits.limiting(),
+                      c.channel.checkStability, out, s);
     const double wall = runTimeLoop(s, loop, opt, ck);
 
     io::Json summary = cellSummary(c, bc, s, rows);

@@ -56,6 +56,7 @@ ChannelCase parseChannelCase(io::Config& cfg, const std::function<void(const Cha
     c.endTime = cfg.requiredReal("time.end", Bounds::positive());
     c.dt = cfg.realOrAuto("time.dt", std::nullopt, Bounds::positive());
     c.dtSafety = cfg.real("time.safety", 1.0, {0.0, 1.0, true, false});
+    c.checkStability = cfg.boolean("time.check_stability", true);
     c.outputInterval = cfg.real("output.interval", c.endTime / 10, Bounds::positive());
     c.writeFrames = cfg.boolean("output.frames", true);
     c.checkpointInterval = cfg.real("output.checkpoint_interval", c.outputInterval, Bounds::nonNegative());

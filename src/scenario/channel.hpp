@@ -30,6 +30,7 @@ struct ChannelCase {
     Real endTime = 0;            ///< time.end (s)
     std::optional<Real> dt;      ///< time.dt (s) or auto
     Real dtSafety = 1.0;         ///< time.safety: fraction of the smallest stability limit for auto
+    bool checkStability = true;  ///< time.check_stability: a given dt above its limit stops the run (exit 3)
     Real outputInterval = 0;     ///< output.interval (s)
     bool writeFrames = true;     ///< output.frames: write VTU frames
     Real checkpointInterval = 0; ///< output.checkpoint_interval (s of simulated time; 0 = none)

@@ -42,14 +42,12 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
                  b.along, b.across, b.wallLayers, nParticles, b.params.fluid.h, b.soundSpeed,
                  b.soundSpeedAuto ? "auto, Morris 1997" : "given", b.params.dt, b.dtChoice.c_str(), b.limits.cfl,
                  b.limits.viscous, b.limits.force);
-    if (b.params.dt > b.limits.smallest() * (1 + 1e-9))
-        std::fprintf(stderr, "rbcsph: warning: time.dt = %.4g s exceeds the %s stability limit %.4g s\n",
-                     b.params.dt, b.limits.limiting().c_str(), b.limits.smallest());
 
     sim::Simulation s(b.params, ck ? ck->particles : std::move(b.particles));
     if (ck) s.setClock(ck->time, ck->step);
     else s.initialise();
     RunOutput out(opt.out, c.writeFrames, ck);
+    if (!ck) guardTimeStep(b.params.dt, b.limits.smallest(), b.limits.limiting(), c.checkStability, out, s);
     const std::vector<io::CsvColumn> profileColumns{
         {"time", "s"}, {"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"count", "1"}};
     io::CsvWriter profiles = ck ? io::CsvWriter(opt.out / "profiles.csv", profileColumns, ck->time)

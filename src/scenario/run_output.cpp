@@ -173,6 +173,7 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
         c.extra["loop.counters"] = {static_cast<Real>(frameNo), static_cast<Real>(sampleNo), static_cast<Real>(ckptNo)};
         if (loop.saveState) loop.saveState(c);
         io::writeCheckpoint(opt.out / "checkpoint.bin", c);
+        s.requestNeighbourRebuild();  // a restart point: see Simulation::requestNeighbourRebuild
     };
 
     StopSignals signals;
@@ -215,6 +216,20 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
     }
     if (opt.progress) opt.progress(1.0, s.time());
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void guardTimeStep(Real dt, Real limit, const std::string& which, bool check, RunOutput& out,
+                   const sim::Simulation& s) {
+    if (!(dt > limit * (1 + 1e-9))) return;
+    char msg[256];
+    std::snprintf(msg, sizeof msg, "time.dt = %.4g s exceeds the %s stability limit %.4g s", dt, which.c_str(), limit);
+    if (!check) {
+        std::fprintf(stderr, "rbcsph: warning: %s (time.check_stability = false)\n", msg);
+        return;
+    }
+    out.frame(s);  // the last good state, for ParaView
+    throw InstabilityError(std::string("guard 'time step above its stability limit' at step 0, t = 0 s: ") + msg +
+                           "; use time.dt = \"auto\" or a smaller step");
 }
 
 io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long steps) {

@@ -84,6 +84,11 @@ struct TimeLoop {
 double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt,
                    const io::Checkpoint* resume = nullptr);
 
+/// The guard on a given time step (issue 6): if dt exceeds `limit` (named `which`), write the
+/// initial frame and throw InstabilityError (exit 3); with `check` false only warn.
+void guardTimeStep(Real dt, Real limit, const std::string& which, bool check, RunOutput& out,
+                   const sim::Simulation& s);
+
 /// Timing and throughput for summary.json: wall seconds, steps, particle-steps/s, per phase.
 io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long steps);
 

@@ -45,7 +45,7 @@ void Simulation::step() {
     ++step_;
     {
         ScopedTimer t(timers_, tNeighbours_);
-        if (list_.needsRebuild(ps_.x, ps_.y) ||
+        if (rebuildRequested_ || list_.needsRebuild(ps_.x, ps_.y) ||
             (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0))
             rebuildNeighbours();
     }
@@ -66,6 +66,7 @@ void Simulation::rebuildNeighbours() {
         indexOfId_[static_cast<std::size_t>(ps_.id[i])] = static_cast<std::uint32_t>(i);
     list_.build(params_.box, cutoff, skin, ps_.x, ps_.y);
     ++rebuilds_;
+    rebuildRequested_ = false;
     cellsStep_ = -1;
 }
 

@@ -60,6 +60,11 @@ public:
     long long neighbourBuilds() const noexcept { return rebuilds_; }
     const Timers& timers() const noexcept { return timers_; }
     Timers& timers() noexcept { return timers_; }
+    /// Make the next step rebuild the neighbour ranges (and sort the particles) from the current
+    /// state alone. A run calls it after each checkpoint, and a Simulation starts that way, so
+    /// a run resumed from a checkpoint repeats the uninterrupted run bit for bit: no neighbour
+    /// state older than the checkpoint survives in either.
+    void requestNeighbourRebuild() noexcept { rebuildRequested_ = true; }
     /// Restore time and step count (checkpoint restart).
     void setClock(Real time, long long step) { time_ = time; step_ = step; }
 
@@ -84,6 +89,7 @@ private:
     Real time_ = 0;
     long long step_ = 0;
     long long rebuilds_ = 0;
+    bool rebuildRequested_ = true;
 };
 
 }  // namespace rbcsph::sim

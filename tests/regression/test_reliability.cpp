@@ -1,0 +1,202 @@
+// Reliability (issue 6): kill-and-resume equality, interrupt and resume, corrupt checkpoints,
+// guards, and results independent of the thread count. Runs the real rbcsph binary.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = RBCSPH_BINARY;
+const std::string kCases = std::string(RBCSPH_SOURCE_DIR) + "/cases/";
+
+fs::path scratch(const std::string& name) {
+    const fs::path p = fs::temp_directory_path() / ("rbcsph_rel_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(p);
+    return p;
+}
+
+/// Start rbcsph with args (stdout/stderr to `log`); returns the pid.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        ::dup2(fd, 1);
+        ::dup2(fd, 2);
+        std::vector<char*> argv;
+        argv.push_back(const_cast<char*>(kBin.c_str()));
+        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execv(kBin.c_str(), argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+/// Exit code of a finished child (128 + signal if killed).
+int waitFor(pid_t pid) {
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log) { return waitFor(spawn(args, log)); }
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// Every output that must not depend on interruption or threads: time series, cell data,
+/// outlines, the frame list and every frame.
+void expectSameOutputs(const fs::path& a, const fs::path& b) {
+    for (const char* f : {"series.csv", "cell.csv", "membrane.csv", "profiles.csv", "run.pvd"}) {
+        if (!fs::exists(a / f)) continue;
+        EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs between " << a << " and " << b;
+    }
+    int frames = 0;
+    for (const auto& e : fs::directory_iterator(a / "frames")) {
+        ++frames;
+        EXPECT_EQ(slurp(e.path()), slurp(b / "frames" / e.path().filename())) << e.path().filename();
+    }
+    EXPECT_GT(frames, 2);
+}
+
+// A shear cell run of ~0.5 s: 6e-5 s of cases/shear.toml, checkpoints every 3e-6 s.
+const std::vector<std::string> kShortShear{
+    "--set", "time.end=6e-5", "--set", "output.interval=1e-5", "--set", "output.cell_interval=1e-6",
+    "--set", "output.checkpoint_interval=3e-6", "--no-plots", "--threads", "1"};
+
+std::vector<std::string> with(std::vector<std::string> head, const std::vector<std::string>& tail) {
+    head.insert(head.end(), tail.begin(), tail.end());
+    return head;
+}
+
+}  // namespace
+
+TEST(Restart, KilledWithSigkillAndResumedIsBitIdentical) {
+    const fs::path ref = scratch("ref"), kil = scratch("kil");
+    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", ref.string()}, kShortShear), ref.string() + ".log"), 0);
+    // Kill at an arbitrary moment after the first checkpoint: a random delay, three tries.
+    std::mt19937 gen(static_cast<unsigned>(std::random_device{}()));
+    const pid_t pid = spawn(with({"run", kCases + "shear.toml", "--out", kil.string()}, kShortShear), kil.string() + ".log");
+    while (!fs::exists(kil / "checkpoint.bin")) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 150)(gen)));
+    ::kill(pid, SIGKILL);
+    EXPECT_EQ(waitFor(pid), 128 + SIGKILL);
+    EXPECT_EQ(run({"run", "--resume", kil.string(), "--no-plots", "--threads", "1"}, kil.string() + ".resume.log"), 0)
+        << slurp(kil.string() + ".resume.log");
+    expectSameOutputs(ref, kil);
+}
+
+TEST(Restart, SigintWritesACheckpointExits130AndResumes) {
+    const fs::path ref = scratch("ref2"), intr = scratch("int");
+    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", ref.string()}, kShortShear), ref.string() + ".log"), 0);
+    const pid_t pid = spawn(with({"run", kCases + "shear.toml", "--out", intr.string()}, kShortShear), intr.string() + ".log");
+    while (!fs::exists(intr / "checkpoint.bin")) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ::kill(pid, SIGINT);
+    const int rc = waitFor(pid);
+    if (rc == 0) GTEST_SKIP() << "the run finished before the signal arrived";
+    EXPECT_EQ(rc, 130) << slurp(intr.string() + ".log");
+    EXPECT_NE(slurp(intr.string() + ".log").find("--resume"), std::string::npos);
+    EXPECT_EQ(run({"run", "--resume", intr.string(), "--no-plots", "--threads", "1"}, intr.string() + ".r.log"), 0);
+    expectSameOutputs(ref, intr);
+}
+
+TEST(Restart, CorruptTruncatedOrForeignCheckpointsAreRefused) {
+    const fs::path dir = scratch("corrupt");
+    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", dir.string()},
+                       {"--set", "time.end=1e-5", "--set", "output.interval=5e-6", "--set", "output.cell_interval=1e-6",
+                        "--set", "output.checkpoint_interval=2e-6", "--no-plots"}),
+                  dir.string() + ".log"),
+              0);
+    const fs::path ck = dir / "checkpoint.bin", prev = dir / "checkpoint.bin.prev";
+    ASSERT_TRUE(fs::exists(ck));
+    ASSERT_TRUE(fs::exists(prev)) << "the previous good checkpoint is kept";
+    const std::string good = slurp(ck), goodPrev = slurp(prev);
+    auto put = [](const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; };
+    struct Fault { const char* name; std::string bytes; const char* message; };
+    std::string flipped = good;
+    flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x40);
+    std::string foreign = good;
+    foreign[8] = 99;  // the format version
+    const std::vector<Fault> faults{{"flipped byte", flipped, "checksum mismatch"},
+                                    {"truncated", good.substr(0, good.size() / 3), "truncated"},
+                                    {"version", foreign, "format version"},
+                                    {"empty", "", "not an rbcsph checkpoint"}};
+    for (const auto& f : faults) {
+        // Both checkpoints bad: refused, exit 2, the message says what is wrong.
+        put(ck, f.bytes);
+        put(prev, f.bytes);
+        const fs::path log = dir.string() + ".bad.log";
+        EXPECT_EQ(run({"run", "--resume", dir.string(), "--no-plots"}, log), 2) << f.name;
+        EXPECT_NE(slurp(log).find(f.message), std::string::npos) << f.name << ": " << slurp(log);
+        // Newest bad, previous good: the previous one is used, with a warning naming the fault.
+        put(prev, goodPrev);
+        EXPECT_EQ(run({"run", "--resume", dir.string(), "--no-plots"}, log), 0) << f.name << ": " << slurp(log);
+        EXPECT_NE(slurp(log).find("previous checkpoint"), std::string::npos) << f.name;
+        put(ck, good);
+        put(prev, goodPrev);
+    }
+}
+
+TEST(Guards, TimeStepAboveItsLimitStopsWithExit3AndAFrame) {
+    const fs::path dir = scratch("dt");
+    const fs::path log = dir.string() + ".log";
+    EXPECT_EQ(run({"run", kCases + "poiseuille_capillary.toml", "--out", dir.string(), "--set", "time.dt=1e-7",
+                   "--no-plots"},
+                  log),
+              3);
+    EXPECT_NE(slurp(log).find("time step above its stability limit"), std::string::npos) << slurp(log);
+    EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu"));
+}
+
+TEST(Guards, BlowUpStopsWithExit3NamingTheCheckStepAndParticle) {
+    // dt 3.5x the viscous limit, the stability check switched off: the run blows up.
+    const fs::path dir = scratch("nan");
+    const fs::path log = dir.string() + ".log";
+    EXPECT_EQ(run({"run", kCases + "poiseuille_capillary.toml", "--out", dir.string(), "--set", "time.dt=3e-8", "--set",
+                   "time.check_stability=false", "--no-plots"},
+                  log),
+              3);
+    const std::string msg = slurp(log);
+    EXPECT_NE(msg.find("guard '"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("at step "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("particle id "), std::string::npos) << msg;
+    EXPECT_TRUE(fs::exists(dir / "failed_state.vtu"));
+    EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu")) << "the last good frame stays on disk";
+    EXPECT_NE(slurp(dir / "summary.json").find("unstable"), std::string::npos);
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
+    // A channel wide and long enough (5,600 particles) that the loops run in parallel.
+    const std::vector<std::string> args{"--set", "domain.length=2e-5", "--set", "time.end=2e-6", "--set",
+                                        "output.interval=5e-7", "--no-plots"};
+    const fs::path one = scratch("t1"), two = scratch("t2"), twoAgain = scratch("t2b");
+    ASSERT_EQ(run(with({"run", kCases + "poiseuille_capillary.toml", "--out", one.string(), "--threads", "1"}, args),
+                  one.string() + ".log"),
+              0);
+    ASSERT_EQ(run(with({"run", kCases + "poiseuille_capillary.toml", "--out", two.string(), "--threads", "2"}, args),
+                  two.string() + ".log"),
+              0);
+    ASSERT_EQ(run(with({"run", kCases + "poiseuille_capillary.toml", "--out", twoAgain.string(), "--threads", "2"}, args),
+                  twoAgain.string() + ".log"),
+              0);
+    // Each particle sums its own neighbours in a fixed order, so the bound is 0 ulp.
+    expectSameOutputs(one, two);
+    expectSameOutputs(two, twoAgain);
+}
