@@ -32,7 +32,7 @@ struct Prepared {
 };
 
 void sizes(benchmark::internal::Benchmark* b) {
-    for (long n : {5300L, 20600L, 80800L, 321600L}) b->Arg(n);
+    for (long n : {5300L, 20600L, 81200L, 322400L}) b->Arg(n);
     b->Unit(benchmark::kMicrosecond);
 }
 

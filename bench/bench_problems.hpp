@@ -36,11 +36,11 @@ inline scenario::BuiltChannel lammpsPoiseuille(int nx, int ny) {
     return b;
 }
 
-/// nx x ny for about `n` particles (n = 5300, 20600, 80800, 321600 for 5k ... 320k).
+/// nx x ny of the 5k ... 320k problems (nx (ny + 6) = 5300, 20600, 81200, 322400 particles).
 inline std::pair<int, int> lammpsSize(long n) {
     if (n <= 5300) return {50, 100};
     if (n <= 20600) return {100, 200};
-    if (n <= 80800) return {200, 400};
+    if (n <= 81200) return {200, 400};
     return {400, 800};
 }
 
