@@ -37,6 +37,10 @@ public:
                                          const std::vector<Real>& y);
     /// Build the ranges for particles already in `sortOrder` order; remember the positions.
     void build(const Box& box, Real cutoff, Real skin, const std::vector<Real>& x, const std::vector<Real>& y);
+    /// Positions the ranges were built from (for checkpoints: `build` on them, in the same
+    /// particle order, gives the same ranges).
+    const std::vector<Real>& builtX() const noexcept { return x0_; }
+    const std::vector<Real>& builtY() const noexcept { return y0_; }
     /// True if some particle moved more than skin/2 since the build (or nothing was built, or
     /// the particle count changed).
     bool needsRebuild(const std::vector<Real>& x, const std::vector<Real>& y) const;

@@ -341,7 +341,7 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
     auto force = std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount);
     const coupling::MembraneForce* membraneForce = force.get();
     s.addForceTerm(std::move(force));
-    if (ck) s.setClock(ck->time, ck->step);
+    if (ck) restoreSimulation(s, *ck);
     else s.initialise();
 
     RunOutput out(opt.out, c.channel.writeFrames, ck);

@@ -44,7 +44,7 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
                  b.limits.viscous, b.limits.force);
 
     sim::Simulation s(b.params, ck ? ck->particles : std::move(b.particles));
-    if (ck) s.setClock(ck->time, ck->step);
+    if (ck) restoreSimulation(s, *ck);
     else s.initialise();
     RunOutput out(opt.out, c.writeFrames, ck);
     if (!ck) guardTimeStep(b.params.dt, b.limits.smallest(), b.limits.limiting(), c.checkStability, out, s);

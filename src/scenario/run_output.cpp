@@ -92,6 +92,11 @@ std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const Run
     return std::nullopt;
 }
 
+void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c) {
+    s.setClock(c.time, c.step);
+    s.restoreNeighbours(checkpointArray(c, "sim.neighbour_x"), checkpointArray(c, "sim.neighbour_y"));
+}
+
 RunOutput::RunOutput(const fs::path& dir, bool frames, const io::Checkpoint* resume)
     : dir_(dir), frames_(frames), pvd_(dir / "run.pvd") {
     if (frames_) fs::create_directories(dir_ / "frames");
@@ -172,8 +177,9 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
         c.particles = s.particles();
         c.extra["loop.counters"] = {static_cast<Real>(frameNo), static_cast<Real>(sampleNo), static_cast<Real>(ckptNo)};
         if (loop.saveState) loop.saveState(c);
+        c.extra["sim.neighbour_x"] = s.neighbourBuildX();
+        c.extra["sim.neighbour_y"] = s.neighbourBuildY();
         io::writeCheckpoint(opt.out / "checkpoint.bin", c);
-        s.requestNeighbourRebuild();  // a restart point: see Simulation::requestNeighbourRebuild
     };
 
     StopSignals signals;

@@ -42,6 +42,10 @@ io::Checkpoint loadRunCheckpoint(const std::filesystem::path& dir);
 /// loads its checkpoint (returned). Call only after the whole case is validated.
 std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const RunOptions& opt, io::Json& runInfo);
 
+/// Put a resumed simulation in the checkpoint's state: clock and neighbour ranges (the
+/// particles were given to its constructor).
+void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c);
+
 /// Frames (frames/frame_NNNNNN.vtu listed in run.pvd) and series.csv.
 class RunOutput {
 public:

@@ -58,6 +58,15 @@ void Simulation::step() {
     checkGuards();
 }
 
+void Simulation::restoreNeighbours(const std::vector<Real>& x0, const std::vector<Real>& y0) {
+    RBCSPH_CHECK_EQ(x0.size(), ps_.size());
+    RBCSPH_CHECK_EQ(y0.size(), ps_.size());
+    const Real cutoff = fluid_.kernel().support();
+    list_.build(params_.box, cutoff, params_.skinFraction * cutoff, x0, y0);
+    rebuildRequested_ = false;
+    cellsStep_ = -1;
+}
+
 void Simulation::rebuildNeighbours() {
     const Real cutoff = fluid_.kernel().support();
     const Real skin = params_.skinFraction * cutoff;

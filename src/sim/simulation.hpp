@@ -60,11 +60,13 @@ public:
     long long neighbourBuilds() const noexcept { return rebuilds_; }
     const Timers& timers() const noexcept { return timers_; }
     Timers& timers() noexcept { return timers_; }
-    /// Make the next step rebuild the neighbour ranges (and sort the particles) from the current
-    /// state alone. A run calls it after each checkpoint, and a Simulation starts that way, so
-    /// a run resumed from a checkpoint repeats the uninterrupted run bit for bit: no neighbour
-    /// state older than the checkpoint survives in either.
-    void requestNeighbourRebuild() noexcept { rebuildRequested_ = true; }
+    /// The neighbour ranges are state: the positions they were built from go into checkpoints,
+    /// and restoreNeighbours() rebuilds the same ranges (particles are already in the order of
+    /// that build), so a resumed run repeats the uninterrupted one bit for bit. Without a
+    /// restore, a Simulation rebuilds (and sorts) at its first step or initialise().
+    const std::vector<Real>& neighbourBuildX() const noexcept { return list_.builtX(); }
+    const std::vector<Real>& neighbourBuildY() const noexcept { return list_.builtY(); }
+    void restoreNeighbours(const std::vector<Real>& x0, const std::vector<Real>& y0);
     /// Restore time and step count (checkpoint restart).
     void setClock(Real time, long long step) { time_ = time; step_ = step; }
 
