@@ -60,8 +60,10 @@ CellMetrics CellTracker::measure(const ParticleSet& ps, const Box& box, const st
     }
     m.length = umax - umin;
     m.width = smax - smin;
-    m.inclination = std::atan(e.y / e.x);
-    if (e.x == 0) m.inclination = std::numbers::pi / 2;
+    // Angle of the (unsigned) axis in (-pi/2, pi/2].
+    m.inclination = std::atan2(e.y, e.x);
+    if (m.inclination <= -std::numbers::pi / 2) m.inclination += std::numbers::pi;
+    if (m.inclination > std::numbers::pi / 2) m.inclination -= std::numbers::pi;
     m.deformationIndex = (m.length - m.width) / (m.length + m.width);
     const Vec2 d0 = ring_[0] - m.centroid;
     const Real a1 = 0.5 * m.length, a2 = 0.5 * m.width;

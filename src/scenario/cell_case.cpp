@@ -160,9 +160,12 @@ BuiltCell buildCell(const CellCase& c) {
     // sides, plasma <-> cytoplasm, and everything <-> walls at the walls' strength.
     const Real D = c.repulsionAuto ? b.soundSpeed * b.soundSpeed : c.repulsionStrength;
     const sph::RepulsionMonaghan1994 rm{D, c.repulsionCutoffOverDx * dx};
-    p.fluid.setRepulsion(Phase::Plasma, Phase::Membrane, rm);
-    p.fluid.setRepulsion(Phase::Cytoplasm, Phase::Membrane, rm);
-    p.fluid.setRepulsion(Phase::Plasma, Phase::Cytoplasm, rm);
+    // The law is an acceleration; between phases of different masses it is weighted so that
+    // each pair force is equal and opposite.
+    const Real mPlasma = c.channel.density * dx * dx, mCyto = c.cytoplasmDensity * dx * dx;
+    p.fluid.setRepulsionConservingMomentum(Phase::Plasma, Phase::Membrane, rm, mPlasma, mMembrane);
+    p.fluid.setRepulsionConservingMomentum(Phase::Cytoplasm, Phase::Membrane, rm, mCyto, mMembrane);
+    p.fluid.setRepulsionConservingMomentum(Phase::Plasma, Phase::Cytoplasm, rm, mPlasma, mCyto);
     const sph::RepulsionMonaghan1994 rw{c.channel.wallRepulsion, dx};
     for (Phase f : {Phase::Plasma, Phase::Cytoplasm, Phase::Membrane}) p.fluid.setRepulsion(f, Phase::Wall, rw);
 

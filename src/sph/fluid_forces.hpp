@@ -36,12 +36,21 @@ struct FluidParams {
     /// repulsion[a][b]: how a particle of phase a is pushed away from particles of phase b
     /// (strength 0: no repulsion). Keep it symmetric for momentum conservation.
     std::array<std::array<RepulsionMonaghan1994, kPhaseCount>, kPhaseCount> repulsion{};
-    /// Set the repulsion between phases a and b, both ways.
+    /// Set the repulsion between phases a and b, both ways, as the same acceleration law.
     void setRepulsion(Phase a, Phase b, RepulsionMonaghan1994 r) {
         repulsion[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = r;
         repulsion[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)] = r;
     }
-};
+    /// Set it between phases of different particle masses (kg/m) so that the pair force is
+    /// equal and opposite (momentum conserved): a on side a is D 2 m_b/(m_a + m_b) (...), and
+    /// the other way round; for equal masses this is setRepulsion.
+    void setRepulsionConservingMomentum(Phase a, Phase b, RepulsionMonaghan1994 r, Real massA, Real massB) {
+        RepulsionMonaghan1994 ra = r, rb = r;
+        ra.strength = r.strength * 2 * massB / (massA + massB);
+        rb.strength = r.strength * 2 * massA / (massA + massB);
+        repulsion[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = ra;
+        repulsion[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)] = rb;
+    }};
 
 class FluidForces {
 public:

@@ -3,7 +3,7 @@
 /// walls and the membrane (paper section 3.1, ref. [9]).
 ///   a_ij = D ((r0/r)^12 - (r0/r)^4) (r_i - r_j) / r^2   for r < r0, 0 beyond,
 /// an acceleration (m/s^2) with D in m^2/s^2 (REFERENCES.md section 2). Purely repulsive for
-/// r < r0 and zero (with zero slope of the bracket's leading term) at r = r0.
+/// r < r0 and zero at r = r0 (continuous, with a kink: the bracket's slope there is -8/r0).
 #include "core/types.hpp"
 
 namespace rbcsph::sph {

@@ -22,7 +22,14 @@ sim::Simulation makeFreeBlock(unsigned seed) {
     p.fluid.eos = sph::Eos{sph::EosKind::Tait, 1.0, 0.0};
     p.fluid.phases.rho0.fill(rho0);
     p.fluid.phases.mu.fill(1e-3);
-    p.fluid.setRepulsion(Phase::Plasma, Phase::Plasma, {0.01, dx});  // exercise the repulsion term too
+    // Two phases of different density, mass and viscosity, so that the momentum balance is
+    // tested between unequal particles too; repulsion within and across phases.
+    const Real rho0c = 1098.0;
+    p.fluid.phases.rho0[static_cast<std::size_t>(Phase::Cytoplasm)] = rho0c;
+    p.fluid.phases.mu[static_cast<std::size_t>(Phase::Cytoplasm)] = 2e-3;
+    p.fluid.setRepulsion(Phase::Plasma, Phase::Plasma, {0.01, dx});
+    p.fluid.setRepulsionConservingMomentum(Phase::Plasma, Phase::Cytoplasm, {0.01, dx}, rho0 * dx * dx,
+                                           rho0c * dx * dx);
     p.dt = 2e-9;
     p.densityBand = 0.9;
     ParticleSet ps;
@@ -34,9 +41,10 @@ sim::Simulation makeFreeBlock(unsigned seed) {
             ParticleInit pi;
             pi.r = {(i + 0.5) * dx + jitter(gen), (j + 0.5) * dx + jitter(gen)};
             pi.v = {dv(gen), dv(gen)};
-            pi.rho = rho0;
-            pi.mass = rho0 * dx * dx;
-            pi.phase = Phase::Plasma;
+            const bool second = (i + j) % 3 == 0;
+            pi.rho = second ? rho0c : rho0;
+            pi.mass = pi.rho * dx * dx;
+            pi.phase = second ? Phase::Cytoplasm : Phase::Plasma;
             pi.id = id++;
             ps.add(pi);
         }
