@@ -1,0 +1,69 @@
+// Neighbour ranges with a skin (StripList): the pairs found equal brute force at build time
+// and after particles moved (less than half the skin), including across the periodic x edge.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <utility>
+
+#include "neighbor/strip_list.hpp"
+
+using namespace rbcsph;
+
+namespace {
+using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+PairSet bruteForce(const Box& box, Real rc, const std::vector<Real>& x, const std::vector<Real>& y) {
+    PairSet s;
+    for (std::uint32_t i = 0; i < x.size(); ++i)
+        for (std::uint32_t j = 0; j < x.size(); ++j) {
+            if (i == j) continue;
+            const Real dx = box.wrapDx(x[i] - x[j]), dy = y[i] - y[j];
+            const Real r2 = dx * dx + dy * dy;
+            if (r2 < rc * rc && r2 > 0) s.insert({i, j});
+        }
+    return s;
+}
+
+PairSet listed(const neighbor::StripList& l, const std::vector<Real>& x, const std::vector<Real>& y) {
+    PairSet s;
+    for (std::uint32_t i = 0; i < x.size(); ++i)
+        l.forEachNeighbor(i, x.data(), y.data(), [&](std::uint32_t j, Real, Real, Real) {
+            EXPECT_TRUE(s.insert({i, j}).second) << "pair visited twice: " << i << ", " << j;
+        });
+    return s;
+}
+}  // namespace
+
+TEST(StripList, PairsEqualBruteForceAtBuildAndAfterMovingLessThanHalfTheSkin) {
+    const Box box{0.0, 1.0, -0.1, 0.6};
+    const Real rc = 0.08, skin = 0.01;
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<Real> ux(0.0, 1.0), uy(-0.1, 0.6);
+    std::vector<Real> x, y;
+    for (int k = 0; k < 1500; ++k) { x.push_back(ux(gen)); y.push_back(uy(gen)); }
+    // Particles right at the periodic seam and the box edges.
+    for (Real xs : {0.0, 1e-12, 0.999999999999, 0.5}) { x.push_back(xs); y.push_back(0.25); }
+    neighbor::StripList l;
+    const auto order = l.sortOrder(box, rc, skin, x, y);
+    std::vector<Real> xs(x.size()), ys(y.size());
+    for (std::size_t k = 0; k < order.size(); ++k) { xs[k] = x[order[k]]; ys[k] = y[order[k]]; }
+    l.build(box, rc, skin, xs, ys);
+    EXPECT_FALSE(l.needsRebuild(xs, ys));
+    EXPECT_EQ(listed(l, xs, ys), bruteForce(box, rc, xs, ys));
+
+    // Move every particle by up to 0.45 skin (below the rebuild threshold of skin/2), wrapping
+    // those that cross the periodic boundary: still every pair within the cutoff is found.
+    std::uniform_real_distribution<Real> d(-0.45 * skin / std::sqrt(2.0), 0.45 * skin / std::sqrt(2.0));
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+        xs[k] = box.wrapX(xs[k] + d(gen));
+        ys[k] += d(gen);
+    }
+    EXPECT_FALSE(l.needsRebuild(xs, ys));
+    EXPECT_EQ(listed(l, xs, ys), bruteForce(box, rc, xs, ys));
+
+    // Past half the skin, the list asks to be rebuilt.
+    xs[7] = box.wrapX(l.builtX()[7] + 0.6 * skin);
+    ys[7] = l.builtY()[7];
+    EXPECT_TRUE(l.needsRebuild(xs, ys));
+}
