@@ -9,6 +9,8 @@ RBCSPH_PACKAGES=(
   libgtest-dev libbenchmark-dev                                 # tests and benchmarks
   python3-matplotlib python3-numpy python3-vtk9                 # figures; VTK reader for output tests
 )
+# The test suite also fuzzes the case-file loader with clang's libFuzzer.
+if [ "${1:-}" = "--test" ]; then RBCSPH_PACKAGES+=(clang-14 libclang-rt-14-dev); fi
 missing=()
 for p in "${RBCSPH_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
-CASE="${1:-cases/poiseuille_startup.toml}"
+CASE="${1:-cases/shear.toml}"
 OUT="${2:-runs/$(basename "$CASE" .toml)}"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target rbcsph

@@ -21,6 +21,7 @@ void MembraneForce::addForces(const ForceContext& ctx) {
     gatherRing(ctx.particles, ctx.box, ctx.indexOfId, firstId_, n_, ring_);
     std::fill(forces_.begin(), forces_.end(), Vec2{});
     energies_ = membrane::addForces(ring_, params_, forces_);
+    clampedTotal_ += energies_.clampedAngles;
     auto& ps = ctx.particles;
     for (std::size_t k = 0; k < n_; ++k) {
         const std::uint32_t i = ctx.indexOfId[static_cast<std::size_t>(firstId_) + k];

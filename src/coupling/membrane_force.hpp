@@ -33,6 +33,10 @@ public:
 
     /// Energies at the last force evaluation (J/m).
     const membrane::Energies& energies() const noexcept { return energies_; }
+    /// Bend angles clamped by the hairpin guard (1 + cos theta < 1e-8), summed over every force
+    /// evaluation of the run so far (reported in summary.json; 0 in a healthy run).
+    long long clampedAnglesTotal() const noexcept { return clampedTotal_; }
+    void setClampedAnglesTotal(long long n) noexcept { clampedTotal_ = n; }  ///< on resume
     const membrane::MembraneParams& params() const noexcept { return params_; }
     std::int64_t firstId() const noexcept { return firstId_; }
     std::size_t size() const noexcept { return n_; }
@@ -43,6 +47,7 @@ private:
     std::size_t n_;
     std::vector<Vec2> ring_, forces_;
     membrane::Energies energies_{};
+    long long clampedTotal_ = 0;
 };
 
 }  // namespace rbcsph::coupling

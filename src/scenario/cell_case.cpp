@@ -342,7 +342,7 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
 
     sim::Simulation s(b.params, ck ? ck->particles : std::move(b.particles));
     auto force = std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount);
-    const coupling::MembraneForce* membraneForce = force.get();
+    coupling::MembraneForce* membraneForce = force.get();
     s.addForceTerm(std::move(force));
     if (ck) restoreSimulation(s, *ck);
     else s.initialise();
@@ -389,6 +389,7 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
         for (std::size_t k = 0; k + w <= flat.size(); k += w) rows.emplace_back(flat.begin() + k, flat.begin() + k + w);
         const auto& axis = checkpointArray(*ck, "cell.axis");
         tracker.setAxisDirection({axis.at(0), axis.at(1)});
+        membraneForce->setClampedAnglesTotal(static_cast<long long>(checkpointArray(*ck, "cell.clamped").at(0)));
     }
     auto sample = [&] {
         const auto m = tracker.measure(s.particles(), s.params().box, s.indexOfId());
@@ -435,6 +436,7 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
         state.extra["cell.rows"] = std::move(flat);
         const Vec2 axis = tracker.axisDirection();
         state.extra["cell.axis"] = {axis.x, axis.y};
+        state.extra["cell.clamped"] = {static_cast<Real>(membraneForce->clampedAnglesTotal())};
     };
     if (!ck)
         guardTimeStep(b.params.dt, limit, bc.membraneTimeStep < b.limits.smallest() ? "membrane" : b.limits.limiting(),
@@ -442,7 +444,7 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
     const double wall = runTimeLoop(s, loop, opt, ck);
 
     io::Json summary = cellSummary(c, bc, s, rows);
-    summary.set("clamped_bend_angles", membraneForce->energies().clampedAngles)
+    summary.set("clamped_bend_angles", membraneForce->clampedAnglesTotal())
         .set("final_energy_J_per_m", membraneForce->energies().total())
         .set("timing", timingJson(s, wall, s.stepCount()));
     summary.write(opt.out / "summary.json");

@@ -37,8 +37,10 @@ struct Eos {
     /// Inverse: density (kg/m^3) from pressure (Pa), used for wall particles (Adami 2012).
     Real density(Real p, Real rho0) const noexcept {
         if (kind == EosKind::Linear) return rho0 + (p - background) / (c * c);
+        // No clamp: a pressure below -B has no density; NaN then stops the run at the guard
+        // (named, counted) instead of being hidden.
         const Real arg = 1.0 + 7.0 * (p - background) / (rho0 * c * c);
-        return rho0 * std::pow(arg > 0 ? arg : 0.0, 1.0 / 7.0);
+        return rho0 * std::pow(arg, 1.0 / 7.0);
     }
 };
 

@@ -68,6 +68,13 @@ void expectSameOutputs(const fs::path& a, const fs::path& b) {
         if (!fs::exists(a / f)) continue;
         EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs between " << a << " and " << b;
     }
+    // summary.json up to its last block, "timing" (wall-clock seconds differ run to run).
+    auto headline = [](const fs::path& p) {
+        const std::string t = slurp(p);
+        return t.substr(0, t.find("\"timing\""));
+    };
+    EXPECT_EQ(headline(a / "summary.json"), headline(b / "summary.json"));
+    EXPECT_NE(headline(a / "summary.json").find("\"status\": \"ok\""), std::string::npos);
     int frames = 0;
     for (const auto& e : fs::directory_iterator(a / "frames")) {
         ++frames;
