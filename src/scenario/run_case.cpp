@@ -140,7 +140,11 @@ int runCase(const RunOptions& opt) {
     io::Config cfg = [&] {
         if (opt.resume) {
             // The resolved configuration of the run, every default filled in: the same case.
-            if (!opt.overrides.empty()) throw UserError("--resume: --set is not allowed (the run continues as it was)");
+            // Only the end may change: a run can be extended ("run longer to see whole turns");
+            // anything else would make the continuation a different run.
+            for (const auto& o : opt.overrides)
+                if (o.rfind("time.end=", 0) != 0)
+                    throw UserError("--resume: only --set time.end=... is allowed (the run continues as it was): " + o);
             return io::Config::fromFile(opt.out / "config.resolved.toml");
         }
         if (opt.caseFile.empty()) throw UserError("run: a case file is required (e.g. cases/poiseuille_startup.toml)");

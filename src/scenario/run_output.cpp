@@ -81,6 +81,8 @@ std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const Run
     runInfo = io::buildInfoJson(opt.threads, opt.commandLine);
     if (opt.resume) {
         auto c = loadRunCheckpoint(opt.out);
+        if (!opt.overrides.empty())  // an extended end: the resolved config says what was run
+            io::writeFileAtomic(opt.out / "config.resolved.toml", cfg.resolvedToml());
         runInfo.set("resumed_from_time", c.time).set("resumed_from_step", c.step);
         runInfo.write(opt.out / "run.json");
         std::fprintf(stderr, "rbcsph: resuming %s at step %lld, t = %.6g s\n", opt.out.c_str(), c.step, c.time);

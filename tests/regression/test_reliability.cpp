@@ -207,3 +207,23 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
     expectSameOutputs(one, two);
     expectSameOutputs(two, twoAgain);
 }
+
+TEST(Restart, ExtendingAFinishedRunWithALaterEndEqualsTheLongerRun) {
+    // `rbcsph run --resume DIR --set time.end=T` continues a finished run from its last
+    // checkpoint; the result is the run that had asked for T from the start.
+    const std::vector<std::string> common{"--set", "output.interval=1e-5", "--set", "output.cell_interval=1e-6",
+                                          "--set", "output.checkpoint_interval=1e-5", "--no-plots", "--threads", "1"};
+    const fs::path longer = scratch("long"), extended = scratch("ext");
+    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", longer.string(), "--set", "time.end=4e-5"}, common),
+                  longer.string() + ".log"),
+              0);
+    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", extended.string(), "--set", "time.end=2e-5"}, common),
+                  extended.string() + ".log"),
+              0);
+    ASSERT_EQ(run({"run", "--resume", extended.string(), "--set", "time.end=4e-5", "--no-plots", "--threads", "1"},
+                  extended.string() + ".r.log"),
+              0);
+    expectSameOutputs(longer, extended);
+    // Any other change is refused: the continuation would be a different run.
+    EXPECT_EQ(run({"run", "--resume", extended.string(), "--set", "fluid.density=1000"}, extended.string() + ".x.log"), 2);
+}
