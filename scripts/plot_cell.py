@@ -121,11 +121,11 @@ def velocity(run, cfg, cell, t_want, out):
         ax.set_aspect("equal")
         ax.set_xlabel("x - x_cell (um)")
         ax.set_ylabel("y (um)")
-    a1.set_title(f"Velocity field, plasma and cytoplasm, t = {t * 1e3:.3g} ms (paper Fig. 7)")
+    a1.set_title(f"Velocity field, plasma and cytoplasm, t = {t * 1e3:.3g} ms (paper Fig. 7)", fontsize=9)
     cyto = phase == 1
     a2.quiver(x[cyto] * 1e6, y[cyto] * 1e6, vel[cyto, 0] - vcx, vel[cyto, 1] - vcy, color="tab:blue",
               angles="xy", width=0.003)
-    a2.set_title("Cytoplasm velocity relative to the cell")
+    a2.set_title("Cytoplasm velocity relative to the cell", fontsize=9)
     a2.set_xlim(mx.min() - 0.5, mx.max() + 0.5)
     a2.set_ylim(my.min() - 0.5, my.max() + 0.5)
     fig.tight_layout()
