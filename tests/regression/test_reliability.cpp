@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -226,4 +227,32 @@ TEST(Restart, ExtendingAFinishedRunWithALaterEndEqualsTheLongerRun) {
     expectSameOutputs(longer, extended);
     // Any other change is refused: the continuation would be a different run.
     EXPECT_EQ(run({"run", "--resume", extended.string(), "--set", "fluid.density=1000"}, extended.string() + ".x.log"), 2);
+}
+
+TEST(Guards, SelfIntersectingMembraneStopsWithExit3) {
+    // An elliptical ring (88 points, 6 um x 2 um) with points 20 and 22 swapped, given as the
+    // cell's shape: springs 19-22 and 20-23 cross, and the membrane guard must stop the run at
+    // its first check (t = 0), after the first frame.
+    const fs::path dir = scratch("crossed");
+    const fs::path shape = dir.string() + "_shape.csv";
+    {
+        std::vector<std::pair<double, double>> p;
+        for (int k = 0; k < 88; ++k) {
+            const double t = 2 * M_PI * k / 88.0;
+            p.emplace_back(3.0e-6 * std::cos(t), 1.0e-6 * std::sin(t));
+        }
+        std::swap(p[20], p[22]);
+        std::ofstream out(shape);
+        out << "x [m],y [m]\n";
+        out.precision(17);
+        for (const auto& [x, y] : p) out << x << "," << y << "\n";
+    }
+    const fs::path log = dir.string() + ".log";
+    EXPECT_EQ(run({"run", kCases + "shear.toml", "--out", dir.string(), "--set", "membrane.shape=\"" + shape.string() + "\"",
+                   "--set", "time.end=1e-6", "--set", "output.interval=1e-6", "--set", "output.cell_interval=1e-7",
+                   "--no-plots"},
+                  log),
+              3);
+    EXPECT_NE(slurp(log).find("membrane self-intersection"), std::string::npos) << slurp(log);
+    EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu"));
 }
