@@ -24,12 +24,10 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
-#include "coupling/membrane_force.hpp"
 #include "io/config.hpp"
 #include "io/json_writer.hpp"
 #include "io/run_dir.hpp"
-#include "scenario/cell_case.hpp"
-#include "scenario/channel.hpp"
+#include "scenario/benchmark_problems.hpp"
 #include "sim/simulation.hpp"
 
 namespace rbcsph::app {
@@ -47,39 +45,9 @@ struct BenchArgs {
     std::string dump;        ///< write the final state (sorted by id) of the last run here
 };
 
-/// The LAMMPS in.poiseuille problem at nx x ny fluid particles.
 sim::Simulation lammpsPoiseuille(int nx, int ny) {
-    constexpr Real dx = 0.2e-6, rho0 = 1025.0, mu = 1.2e-3, c0 = 10.0, umax = 1.0e-3, dt = 1.0e-9;
-    scenario::ChannelCase c;
-    c.length = nx * dx;
-    c.width = ny * dx;
-    c.spacing = dx;
-    c.density = rho0;
-    c.viscosity = mu;
-    c.soundSpeed = c0;
-    c.eos = "tait";
-    c.hOverDx = 1.5;
-    const Real nu = mu / rho0;
-    c.bodyForce = 8.0 * nu * umax / (c.width * c.width);
-    c.endTime = 1.0;
-    c.dt = dt;
-    scenario::BuiltChannel b = scenario::buildChannel(c);
-    RBCSPH_CHECK_EQ(b.wallLayers, 3);
-    auto& ps = b.particles;
-    for (std::size_t i = 0; i < ps.size(); ++i)
-        if (ps.phaseOf(i) != Phase::Wall) ps.vx[i] = 4.0 * umax * ps.y[i] * (c.width - ps.y[i]) / (c.width * c.width);
-    return sim::Simulation(b.params, std::move(ps));
-}
-
-sim::Simulation cellCase(const std::string& file) {
-    io::Config cfg = io::Config::fromFile(file);
-    (void)cfg.string("case.kind", "cell");
-    (void)cfg.string("case.description", "");
-    const scenario::CellCase c = scenario::parseCellCase(cfg);
-    scenario::BuiltCell bc = scenario::buildCell(c);
-    sim::Simulation s(bc.base.params, std::move(bc.base.particles));
-    s.addForceTerm(std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount));
-    return s;
+    scenario::BuiltChannel b = scenario::buildLammpsPoiseuille(nx, ny);
+    return sim::Simulation(b.params, std::move(b.particles));
 }
 
 sim::Simulation makeProblem(const std::string& name, const std::string& casesDir) {
@@ -87,8 +55,8 @@ sim::Simulation makeProblem(const std::string& name, const std::string& casesDir
     if (name == "lammps-20k") return lammpsPoiseuille(100, 200);
     if (name == "lammps-80k") return lammpsPoiseuille(200, 400);
     if (name == "lammps-320k") return lammpsPoiseuille(400, 800);
-    if (name == "shear") return cellCase(casesDir + "/shear.toml");
-    if (name == "poiseuille-cell") return cellCase(casesDir + "/poiseuille.toml");
+    if (name == "shear") return std::move(*scenario::makeCellSimulation(casesDir + "/shear.toml"));
+    if (name == "poiseuille-cell") return std::move(*scenario::makeCellSimulation(casesDir + "/poiseuille.toml"));
     throw UserError("bench: unknown problem '" + name +
                     "' (valid: lammps-5k, lammps-20k, lammps-80k, lammps-320k, shear, poiseuille-cell)");
 }

@@ -1,0 +1,43 @@
+#include "scenario/benchmark_problems.hpp"
+
+#include "core/error.hpp"
+#include "coupling/membrane_force.hpp"
+#include "io/config.hpp"
+#include "scenario/cell_case.hpp"
+
+namespace rbcsph::scenario {
+
+BuiltChannel buildLammpsPoiseuille(int nx, int ny) {
+    constexpr Real dx = 0.2e-6, rho0 = 1025.0, mu = 1.2e-3, c0 = 10.0, umax = 1.0e-3, dt = 1.0e-9;
+    ChannelCase c;
+    c.length = nx * dx;
+    c.width = ny * dx;
+    c.spacing = dx;
+    c.density = rho0;
+    c.viscosity = mu;
+    c.soundSpeed = c0;
+    c.eos = "tait";
+    c.hOverDx = 1.5;
+    c.bodyForce = 8.0 * (mu / rho0) * umax / (c.width * c.width);
+    c.endTime = 1.0;
+    c.dt = dt;
+    BuiltChannel b = buildChannel(c);
+    RBCSPH_CHECK_EQ(b.wallLayers, 3);
+    auto& ps = b.particles;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.phaseOf(i) != Phase::Wall) ps.vx[i] = 4.0 * umax * ps.y[i] * (c.width - ps.y[i]) / (c.width * c.width);
+    return b;
+}
+
+std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile) {
+    io::Config cfg = io::Config::fromFile(caseFile);
+    (void)cfg.string("case.kind", "cell");
+    (void)cfg.string("case.description", "");
+    const CellCase c = parseCellCase(cfg);
+    BuiltCell bc = buildCell(c);
+    auto s = std::make_unique<sim::Simulation>(bc.base.params, std::move(bc.base.particles));
+    s->addForceTerm(std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount));
+    return s;
+}
+
+}  // namespace rbcsph::scenario

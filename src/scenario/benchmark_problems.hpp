@@ -1,0 +1,21 @@
+#pragma once
+/// \file The fixed problems of the benchmarks (`rbcsph bench`, bench/*.cpp), built here so that
+/// the app and the benchmark programs hold no physics of their own.
+#include <filesystem>
+#include <memory>
+
+#include "scenario/channel.hpp"
+#include "sim/simulation.hpp"
+
+namespace rbcsph::scenario {
+
+/// The LAMMPS in.poiseuille problem (shared/bench/lammps): nx x ny plasma particles at
+/// dx = 0.2 um between 3 wall rows per side, h = 1.5 dx (Lucy support 3 dx), Tait EOS,
+/// c = 10 m/s, mu = 1.2e-3 Pa s, dt = 1 ns, body force for u_max = 1 mm/s, started from the
+/// steady parabola.
+BuiltChannel buildLammpsPoiseuille(int nx, int ny);
+
+/// A cell case file built as `rbcsph run` builds it, membrane force included (not initialised).
+std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile);
+
+}  // namespace rbcsph::scenario
