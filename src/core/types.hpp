@@ -43,5 +43,6 @@ constexpr Vec2 perp(Vec2 a) noexcept { return {-a.y, a.x}; }
 namespace rbcsph {
 /// Loops over fewer particles than this run serially: OpenMP's fork/join costs more than the
 /// work, and stalls badly when the machine is busy (measured: 40x slower at 500 particles).
-inline constexpr std::size_t kParallelMinParticles = 4096;
+/// 2048 lets the 2,416-particle shear case use both cores (1.34x idle; docs/performance.md).
+inline constexpr std::size_t kParallelMinParticles = 2048;
 }  // namespace rbcsph
