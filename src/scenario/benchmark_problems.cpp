@@ -1,7 +1,6 @@
 #include "scenario/benchmark_problems.hpp"
 
 #include "core/error.hpp"
-#include "coupling/membrane_force.hpp"
 #include "io/config.hpp"
 #include "scenario/cell_case.hpp"
 
@@ -35,9 +34,8 @@ std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path&
     (void)cfg.string("case.description", "");
     const CellCase c = parseCellCase(cfg);
     BuiltCell bc = buildCell(c);
-    auto s = std::make_unique<sim::Simulation>(bc.base.params, std::move(bc.base.particles));
-    s->addForceTerm(std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount));
-    return s;
+    ParticleSet particles = std::move(bc.base.particles);
+    return makeCellSimulation(c, bc, std::move(particles)).sim;
 }
 
 }  // namespace rbcsph::scenario

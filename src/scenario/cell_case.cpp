@@ -189,6 +189,15 @@ BuiltCell buildCell(const CellCase& c) {
     return out;
 }
 
+CellSimulation makeCellSimulation(const CellCase& c, const BuiltCell& bc, ParticleSet particles) {
+    CellSimulation cs;
+    cs.sim = std::make_unique<sim::Simulation>(bc.base.params, std::move(particles));
+    auto force = std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount);
+    cs.membrane = force.get();
+    cs.sim->addForceTerm(std::move(force));
+    return cs;
+}
+
 namespace {
 
 std::vector<Real> cellRow(Real t, const analysis::CellMetrics& m, const membrane::Energies& e) {
@@ -340,10 +349,9 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
                  bc.membraneArea * 1e12, b.soundSpeed, b.soundSpeedAuto ? "auto, Morris 1997" : "given", b.params.dt,
                  b.dtChoice.c_str(), b.limits.cfl, b.limits.viscous, b.limits.force, bc.membraneTimeStep);
 
-    sim::Simulation s(b.params, ck ? ck->particles : std::move(b.particles));
-    auto force = std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount);
-    coupling::MembraneForce* membraneForce = force.get();
-    s.addForceTerm(std::move(force));
+    CellSimulation cs = makeCellSimulation(c, bc, ck ? ck->particles : std::move(b.particles));
+    sim::Simulation& s = *cs.sim;
+    coupling::MembraneForce* membraneForce = cs.membrane;
     if (ck) restoreSimulation(s, *ck);
     else s.initialise();
 
@@ -374,11 +382,8 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
                                                  {"plasma_mean_vx", "m/s"},
                                                  {"plasma_max_vx", "m/s"}};
     const std::vector<io::CsvColumn> outlineColumns{{"time", "s"}, {"index", "1"}, {"x", "m"}, {"y", "m"}};
-    auto openCsv = [&](const char* name, const std::vector<io::CsvColumn>& cols) {
-        return ck ? io::CsvWriter(opt.out / name, cols, ck->time) : io::CsvWriter(opt.out / name, cols);
-    };
-    io::CsvWriter cellCsv = openCsv("cell.csv", cellColumns);
-    io::CsvWriter outline = openCsv("membrane.csv", outlineColumns);
+    io::CsvWriter cellCsv = openRunCsv(opt.out / "cell.csv", cellColumns, ck);
+    io::CsvWriter outline = openRunCsv(opt.out / "membrane.csv", outlineColumns, ck);
     analysis::CellTracker tracker(0, bc.membraneCount, 0.5 * c.channel.width);
     // Every row of cell.csv, kept for the summary (and in checkpoints, so a resumed run's
     // summary is the uninterrupted run's).

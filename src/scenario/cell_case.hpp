@@ -6,8 +6,12 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "coupling/membrane_force.hpp"
 #include "membrane/membrane_params.hpp"
 #include "scenario/channel.hpp"
+#include "sim/simulation.hpp"
 
 namespace rbcsph::scenario {
 
@@ -52,6 +56,15 @@ struct BuiltCell {
 /// Rest shape (relaxed now or loaded), rotated and placed; lattice filled (paper Figure 4).
 /// The membrane particles get ids 0..n-1 in ring order (particle 0 is the tagged one).
 BuiltCell buildCell(const CellCase& c);
+
+/// The simulation of a built cell: the given particles (the built ones, or a checkpoint's) with
+/// the case's SPH parameters and the membrane force term. The simulation owns the term;
+/// `membrane` points to it (energies, clamp count). Not initialised.
+struct CellSimulation {
+    std::unique_ptr<sim::Simulation> sim;
+    coupling::MembraneForce* membrane = nullptr;
+};
+CellSimulation makeCellSimulation(const CellCase& c, const BuiltCell& bc, ParticleSet particles);
 
 /// Run it with outputs (cell.csv, membrane.csv, frames, summary.json, figures).
 int runCellCase(io::Config& cfg, const struct RunOptions& opt);

@@ -50,8 +50,7 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
     if (!ck) guardTimeStep(b.params.dt, b.limits.smallest(), b.limits.limiting(), c.checkStability, out, s);
     const std::vector<io::CsvColumn> profileColumns{
         {"time", "s"}, {"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"count", "1"}};
-    io::CsvWriter profiles = ck ? io::CsvWriter(opt.out / "profiles.csv", profileColumns, ck->time)
-                                : io::CsvWriter(opt.out / "profiles.csv", profileColumns);
+    io::CsvWriter profiles = openRunCsv(opt.out / "profiles.csv", profileColumns, ck);
     const Real peak = analysis::channelPeakSpeed(c.bodyForce, c.bottomVelocity, c.topVelocity, b.nu, c.width);
     const int bins = b.across;
     std::vector<Real> times, l2, linf;

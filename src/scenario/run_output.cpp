@@ -99,14 +99,16 @@ void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c) {
     s.restoreNeighbours(checkpointArray(c, "sim.neighbour_x"), checkpointArray(c, "sim.neighbour_y"));
 }
 
+io::CsvWriter openRunCsv(const fs::path& file, const std::vector<io::CsvColumn>& columns,
+                         const io::Checkpoint* resume) {
+    return resume ? io::CsvWriter(file, columns, resume->time) : io::CsvWriter(file, columns);
+}
+
 RunOutput::RunOutput(const fs::path& dir, bool frames, const io::Checkpoint* resume)
     : dir_(dir), frames_(frames), pvd_(dir / "run.pvd") {
     if (frames_) fs::create_directories(dir_ / "frames");
-    if (!resume) {
-        csv_ = std::make_unique<io::CsvWriter>(dir / "series.csv", kSeriesColumns);
-        return;
-    }
-    csv_ = std::make_unique<io::CsvWriter>(dir / "series.csv", kSeriesColumns, resume->time);
+    csv_ = std::make_unique<io::CsvWriter>(openRunCsv(dir / "series.csv", kSeriesColumns, resume));
+    if (!resume) return;
     frameTimes_ = checkpointArray(*resume, "output.frame_times");
     frameIndex_ = static_cast<int>(frameTimes_.size());
     std::vector<std::pair<Real, std::string>> entries;

@@ -46,6 +46,11 @@ std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const Run
 /// particles were given to its constructor).
 void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c);
 
+/// A run's CSV file: new (header written) or, resuming from `resume`, cut back to its time and
+/// appended to.
+io::CsvWriter openRunCsv(const std::filesystem::path& file, const std::vector<io::CsvColumn>& columns,
+                         const io::Checkpoint* resume);
+
 /// Frames (frames/frame_NNNNNN.vtu listed in run.pvd) and series.csv.
 class RunOutput {
 public:

@@ -10,7 +10,6 @@
 #include "analysis/analytic.hpp"
 #include "analysis/cell_metrics.hpp"
 #include "analysis/profile.hpp"
-#include "coupling/membrane_force.hpp"
 #include "io/config.hpp"
 #include "scenario/cell_case.hpp"
 #include "sim/simulation.hpp"
@@ -38,8 +37,9 @@ scenario::CellCase loadCell(const std::string& name, const std::vector<std::stri
 /// Run a cell case to `end` (s), measuring every `every` steps.
 CellRun runCell(const scenario::CellCase& c, Real end, int samples) {
     auto bc = scenario::buildCell(c);
-    sim::Simulation s(bc.base.params, std::move(bc.base.particles));
-    s.addForceTerm(std::make_unique<coupling::MembraneForce>(c.params, 0, bc.membraneCount));
+    ParticleSet particles = std::move(bc.base.particles);
+    auto cs = scenario::makeCellSimulation(c, bc, std::move(particles));
+    sim::Simulation& s = *cs.sim;
     s.initialise();
     analysis::CellTracker tracker(0, bc.membraneCount, 0.5 * c.channel.width);
     CellRun r;
