@@ -1,6 +1,7 @@
 #include "neighbor/strip_list.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -104,6 +105,44 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
         // Near the periodic edge now or after moving skin/2: distances need the minimum image.
         nearEdge_[i] = (xi - R - skin < box.xlo || xi + R + skin >= box.xhi) ? 1 : 0;
     }
+    // The half list: the ranges clipped to j > i, cut into windows of 4, two windows a quad.
+    auto halves = [&](std::size_t i, auto&& emit) {
+        const Range* r = ranges(i);
+        for (std::uint32_t k = 0; k < count_[i]; ++k)
+            for (std::uint32_t j = std::max(r[k].begin, static_cast<std::uint32_t>(i) + 1); j < r[k].end; j += 4)
+                emit(j, std::min<std::uint32_t>(4, r[k].end - j));
+    };
+    quadStart_.assign(n + 1, 0);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t h = 0;
+        halves(i, [&](std::uint32_t, std::uint32_t) { ++h; });
+        quadStart_[i + 1] = (h + 1) / 2;
+    }
+    std::partial_sum(quadStart_.begin(), quadStart_.end(), quadStart_.begin());
+    quads_.assign(quadStart_[n], Quad{});
+    quadMask_.assign(quadStart_[n], 0);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t h = 0, q = quadStart_[i];
+        halves(i, [&](std::uint32_t j, std::uint32_t len) {
+            const auto bits = static_cast<std::uint8_t>((1u << len) - 1u);
+            if (h % 2 == 0) {
+                quads_[q] = Quad{j, j};
+                quadMask_[q] = bits;
+            } else {
+                quads_[q].hi = j;
+                quadMask_[q] = static_cast<std::uint8_t>(quadMask_[q] | bits << 4);
+                ++q;
+            }
+            ++h;
+        });
+    }
+    blockStart_.clear();
+    for (int s = 0; s < strips_; s += 4) blockStart_.push_back(stripStart_[static_cast<std::size_t>(s)]);
+    blockStart_.push_back(static_cast<std::uint32_t>(n));
+    static std::atomic<std::uint64_t> builds{0};
+    generation_ = ++builds;
     x0_ = x;
     y0_ = y;
 }

@@ -13,6 +13,14 @@
 ///
 /// Distances are minimum images along x for particles flagged `nearEdge` (within R + skin of
 /// the periodic boundary at build time), so particles may wrap across x between builds.
+///
+/// The half list (Newton's third law): since particles are sorted by strip, the candidates j > i
+/// of i are its ranges clipped to indices above i, and each pair appears in exactly one of the
+/// two half lists. They are stored as `Quad`s, vectors of 8 lanes made of two windows of up to
+/// 4 consecutive indices each (short ranges share a vector). A particle of strip s only meets
+/// candidates of strips s..s+3, so `blocks` of 4 strips (contiguous index ranges) touch only
+/// themselves and the next block: the even blocks can be processed at the same time, then the
+/// odd ones, and every particle's sums come in the same order whatever the thread count.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -56,6 +64,42 @@ public:
     /// Total candidates over all particles (for the benchmarks).
     std::size_t candidateCount() const;
 
+    /// Eight lanes of the half list: lanes 0-3 are indices lo..lo+3, lanes 4-7 hi..hi+3, lane k
+    /// used where bit k of the quad's mask is set.
+    struct Quad {
+        std::uint32_t lo = 0, hi = 0;
+    };
+    std::uint32_t quadCount(std::size_t i) const noexcept { return quadStart_[i + 1] - quadStart_[i]; }
+    const Quad* quads(std::size_t i) const noexcept { return quads_.data() + quadStart_[i]; }
+    const std::uint8_t* quadMasks(std::size_t i) const noexcept { return quadMask_.data() + quadStart_[i]; }
+    /// Blocks of 4 strips: particles [blockBegin(b), blockBegin(b + 1)) of block b have half-list
+    /// candidates only in blocks b and b + 1.
+    std::size_t blockCount() const noexcept { return blockStart_.empty() ? 0 : blockStart_.size() - 1; }
+    std::uint32_t blockBegin(std::size_t b) const noexcept { return blockStart_[b]; }
+    /// A number no other build of any StripList had (caches keyed on it know when to refresh).
+    std::uint64_t generation() const noexcept { return generation_; }
+    /// Visit every j > i of the half list with 0 < |r_i - r_j|^2 < cutoff^2: the pairs of
+    /// forEachNeighbor with j > i.
+    template <class F>
+    void forEachHalfNeighbor(std::size_t i, const Real* x, const Real* y, F&& f) const {
+        const Real xi = x[i], yi = y[i];
+        const Real rc2 = cutoff_ * cutoff_;
+        const bool wrap = nearEdge_[i] != 0;
+        const Real lx = box_.lx(), invLx = 1.0 / lx;
+        const Quad* q = quads(i);
+        const std::uint8_t* mk = quadMasks(i);
+        for (std::uint32_t k = 0; k < quadCount(i); ++k)
+            for (std::uint32_t lane = 0; lane < 8; ++lane) {
+                if (!(mk[k] >> lane & 1u)) continue;
+                const std::uint32_t j = lane < 4 ? q[k].lo + lane : q[k].hi + lane - 4;
+                Real dx = xi - x[j];
+                if (wrap) dx -= lx * std::nearbyint(dx * invLx);
+                const Real dy = yi - y[j];
+                const Real r2 = dx * dx + dy * dy;
+                if (r2 < rc2 && r2 > 0) f(j, dx, dy, r2);
+            }
+    }
+
     /// Visit every j != i with 0 < |r_i - r_j|^2 < cutoff^2 (minimum image along x), in a
     /// fixed order: f(j, dx, dy, r2) with (dx, dy) = r_i - r_j.
     template <class F>
@@ -85,6 +129,11 @@ private:
     std::vector<std::uint8_t> count_, nearEdge_;
     std::vector<Real> x0_, y0_;              ///< positions at build
     std::vector<std::uint32_t> key_;
+    std::vector<std::uint32_t> quadStart_;  ///< first quad of each particle (+ end)
+    std::vector<Quad> quads_;
+    std::vector<std::uint8_t> quadMask_;
+    std::vector<std::uint32_t> blockStart_;  ///< first index of each block of 4 strips (+ end)
+    std::uint64_t generation_ = 0;
 };
 
 }  // namespace rbcsph::neighbor

@@ -98,17 +98,7 @@ void Simulation::computeForces() {
     }
     {
         ScopedTimer t(timers_, tFluid_);
-        fluid_.computeRates(ps_, list_);
-        const std::size_t n = ps_.size();
-        const auto& g = params_.bodyForce;
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-        for (std::size_t i = 0; i < n; ++i) {
-            const Vec2 gi = g[static_cast<std::size_t>(ps_.phase[i])];
-            if (ps_.phase[i] != static_cast<std::int32_t>(Phase::Wall)) {
-                ps_.ax[i] += gi.x;
-                ps_.ay[i] += gi.y;
-            }
-        }
+        fluid_.computeRates(ps_, list_, params_.bodyForce);
     }
     if (!terms_.empty()) {
         ScopedTimer t(timers_, tTerms_);

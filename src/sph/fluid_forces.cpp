@@ -8,35 +8,45 @@
 #include <immintrin.h>
 // GCC 12 warns inside its own AVX-512 headers (_mm512_undefined_pd; GCC bug 105593).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 namespace rbcsph::sph {
 
 namespace {
 
-/// What the pair loop over a StripList reads: per-particle arrays and constants.
+/// What the half-list pair loop reads and writes: per-particle arrays and constants.
 struct PairInputs {
-    const Real *x, *y, *vx, *vy, *vvx, *vvy, *m, *mP, *mRho, *muMRho;
+    const Real *x, *y, *vx, *vy, *vvx, *vvy, *m, *pr, *ir, *muIr;
     const std::int32_t* phase;
+    Real *drho, *ax, *ay;
     Real rc2, eta2, invH;
     Real fInA, fInB;  ///< F = fInA + fInB q       for q < 1  (sigma/h^2 (-3 + 2.25 q))
     Real fOut;        ///< F = fOut (2 - q)^2 / r  for q >= 1 (-0.75 sigma/h)
     Real lx, invLx;
 };
 
-/// Per i: its own quantities and its row of the repulsion table.
+/// Per i: its own quantities and the repulsion it feels from (D) and exerts on (Dj) each phase.
 struct PairI {
-    Real x, y, vx, vy, pri, iri, mui;
-    const std::array<RepulsionMonaghan1994, kPhaseCount>* rep;
+    Real x, y, vx, vy, vvx, vvy, m, pr, ir, mu;
+    bool wall;
+    std::array<Real, kPhaseCount> D, Dj, r0sq;
 };
 
-/// Scalar reference of the pair sums of one particle (any build).
+constexpr auto kWall = static_cast<std::int32_t>(Phase::Wall);
+
+/// Scalar reference of one particle's half-list pairs (any build; the vector loop's lanes in
+/// the same formula).
 template <bool Wrap>
-void pairSumsScalar(const PairInputs& in, const PairI& pi, const neighbor::StripList::Range* rg, std::uint32_t nr,
-                    bool rep, Real& drho, Real& ax, Real& ay) {
+void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::StripList::Quad* qd,
+                    const std::uint8_t* mk, std::uint32_t nq, Real& drho, Real& ax, Real& ay) {
     Real sr = 0, sx = 0, sy = 0;
-    for (std::uint32_t k = 0; k < nr; ++k)
-        for (std::uint32_t j = rg[k].begin; j < rg[k].end; ++j) {
+    for (std::uint32_t k = 0; k < nq; ++k)
+        for (std::uint32_t lane = 0; lane < 8; ++lane) {
+            if (!(mk[k] >> lane & 1u)) continue;
+            const std::uint32_t j = lane < 4 ? qd[k].lo + lane : qd[k].hi + lane - 4;
+            const bool jw = in.phase[j] == kWall;
+            if (pi.wall && jw) continue;
             Real dx = pi.x - in.x[j];
             if constexpr (Wrap) dx -= in.lx * std::nearbyint(dx * in.invLx);
             const Real dy = pi.y - in.y[j];
@@ -45,19 +55,28 @@ void pairSumsScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
             const Real r = std::sqrt(r2);
             const Real q = r * in.invH;
             const Real F = q < 1.0 ? in.fInA + in.fInB * q : in.fOut * (2.0 - q) * (2.0 - q) / r;
-            const Real dvx = pi.vx - in.vx[j], dvy = pi.vy - in.vy[j];
-            sr += F * in.m[j] * (dvx * dx + dvy * dy);
-            const Real P = F * (in.m[j] * pi.pri + in.mP[j]);
-            const Real V = F * r2 / (r2 + in.eta2) * pi.iri * (pi.mui * in.mRho[j] + in.muMRho[j]);
-            Real tx = V * (pi.vx - in.vvx[j]) - P * dx;
-            Real ty = V * (pi.vy - in.vvy[j]) - P * dy;
-            if (rep) {
-                const Real g = (*pi.rep)[static_cast<std::size_t>(in.phase[j])].factor(r2);
-                tx += g * dx;
-                ty += g * dy;
+            const Real C = F * ((pi.vx - in.vx[j]) * dx + (pi.vy - in.vy[j]) * dy);
+            const Real P = F * (pi.pr + in.pr[j]);
+            const Real V = F * r2 / (r2 + in.eta2) * pi.ir * (pi.mu * in.ir[j] + in.muIr[j]);
+            const Real tx = V * (pi.vvx - in.vvx[j]) - P * dx;
+            const Real ty = V * (pi.vvy - in.vvy[j]) - P * dy;
+            Real gi = 0, gj = 0;
+            const auto b = static_cast<std::size_t>(in.phase[j]);
+            if (r2 < pi.r0sq[b]) {
+                const Real s2 = pi.r0sq[b] / r2, s4 = s2 * s2;
+                const Real g = (s4 * s4 * s4 - s4) / r2;
+                gi = pi.D[b] * g;
+                gj = pi.Dj[b] * g;
             }
-            sx += tx;
-            sy += ty;
+            const Real mj = in.m[j];
+            sr += mj * C;
+            sx += mj * tx + gi * dx;
+            sy += mj * ty + gi * dy;
+            if (!jw) {
+                in.drho[j] += pi.m * C;
+                in.ax[j] -= pi.m * tx + gj * dx;
+                in.ay[j] -= pi.m * ty + gj * dy;
+            }
         }
     drho = sr;
     ax = sx;
@@ -65,86 +84,123 @@ void pairSumsScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
 }
 
 #if defined(__AVX512F__)
-/// The same sums, 8 candidates at a time with lane masks (no branches on the data). 1/sqrt and
-/// 1/(r^2 + eta^2) by the 14-bit hardware estimates and two Newton steps (relative error
-/// ~1e-16, i.e. round-off).
-template <bool Wrap, bool Rep>
-void pairSumsAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Range* rg, std::uint32_t nr,
-                    Real& drho, Real& ax, Real& ay) {
+/// The same pairs, 8 lanes at a time with lane masks (no branches on the data): the i sums in
+/// registers, the j contributions added to memory at once (masked stores of the two windows).
+/// 1/sqrt and 1/(r^2 + eta^2) by the 14-bit hardware estimates and two Newton steps (relative
+/// error ~1e-16, i.e. round-off). Rep: some pair of i has repulsion wired; Walls: i is a wall
+/// or has wall candidates (wall-wall pairs skipped, walls' own rates left alone, their
+/// extrapolated velocity in the viscous term).
+template <bool Wrap, bool Rep, bool Walls>
+void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Quad* qd,
+                    const std::uint8_t* mk, std::uint32_t nq, Real& drho, Real& ax, Real& ay) {
     const __m512d one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0), half = _mm512_set1_pd(0.5),
                   threeHalves = _mm512_set1_pd(1.5);
     const __m512d xi = _mm512_set1_pd(pi.x), yi = _mm512_set1_pd(pi.y), vxi = _mm512_set1_pd(pi.vx),
-                  vyi = _mm512_set1_pd(pi.vy), pri = _mm512_set1_pd(pi.pri), iri = _mm512_set1_pd(pi.iri),
-                  mui = _mm512_set1_pd(pi.mui);
+                  vyi = _mm512_set1_pd(pi.vy), vvxi = _mm512_set1_pd(pi.vvx), vvyi = _mm512_set1_pd(pi.vvy),
+                  pri = _mm512_set1_pd(pi.pr), iri = _mm512_set1_pd(pi.ir), mui = _mm512_set1_pd(pi.mu),
+                  mi = _mm512_set1_pd(pi.m);
     const __m512d rc2 = _mm512_set1_pd(in.rc2), eta2 = _mm512_set1_pd(in.eta2), invH = _mm512_set1_pd(in.invH),
                   fInA = _mm512_set1_pd(in.fInA), fInB = _mm512_set1_pd(in.fInB), fOut = _mm512_set1_pd(in.fOut),
                   lx = _mm512_set1_pd(in.lx), invLx = _mm512_set1_pd(in.invLx), zero = _mm512_setzero_pd();
-    __m512d tabD = zero, tabR = zero;
+    __m512d tabD = zero, tabDj = zero, tabR = zero;
     if constexpr (Rep) {
-        const auto& r = *pi.rep;
-        tabD = _mm512_setr_pd(r[0].strength, r[1].strength, r[2].strength, r[3].strength, 0, 0, 0, 0);
-        tabR = _mm512_setr_pd(r[0].r0 * r[0].r0, r[1].r0 * r[1].r0, r[2].r0 * r[2].r0, r[3].r0 * r[3].r0, 0, 0, 0, 0);
+        tabD = _mm512_setr_pd(pi.D[0], pi.D[1], pi.D[2], pi.D[3], 0, 0, 0, 0);
+        tabDj = _mm512_setr_pd(pi.Dj[0], pi.Dj[1], pi.Dj[2], pi.Dj[3], 0, 0, 0, 0);
+        tabR = _mm512_setr_pd(pi.r0sq[0], pi.r0sq[1], pi.r0sq[2], pi.r0sq[3], 0, 0, 0, 0);
     }
+    const __m512i wallPhase = _mm512_set1_epi64(kWall);
     __m512d sr = zero, sx = zero, sy = zero;
-    for (std::uint32_t k = 0; k < nr; ++k) {
-        const std::uint32_t e = rg[k].end;
-        for (std::uint32_t j = rg[k].begin; j < e; j += 8) {
-            const std::uint32_t left = e - j;
-            const __mmask8 lanes = left >= 8 ? static_cast<__mmask8>(0xFF) : static_cast<__mmask8>((1u << left) - 1u);
-            __m512d dx = _mm512_sub_pd(xi, _mm512_maskz_loadu_pd(lanes, in.x + j));
-            if constexpr (Wrap)
-                dx = _mm512_fnmadd_pd(
-                    lx, _mm512_roundscale_pd(_mm512_mul_pd(dx, invLx), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC),
-                    dx);
-            const __m512d dy = _mm512_sub_pd(yi, _mm512_maskz_loadu_pd(lanes, in.y + j));
-            const __m512d r2raw = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
-            const __mmask8 near = _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(lanes, r2raw, rc2, _CMP_LT_OQ),
-                                                          r2raw, zero, _CMP_GT_OQ);
+    for (std::uint32_t k = 0; k < nq; ++k) {
+        const std::uint32_t lo = qd[k].lo, hi = qd[k].hi;
+        const __mmask8 lanes = mk[k];
+        const auto mlo = static_cast<__mmask8>(lanes & 0xF), mhi = static_cast<__mmask8>(lanes >> 4);
+        auto ld = [&](const Real* p) {
+            return _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_maskz_loadu_pd(mlo, p + lo)),
+                                      _mm256_maskz_loadu_pd(mhi, p + hi), 1);
+        };
+        __m512d dx = _mm512_sub_pd(xi, ld(in.x));
+        if constexpr (Wrap)
+            dx = _mm512_fnmadd_pd(
+                lx, _mm512_roundscale_pd(_mm512_mul_pd(dx, invLx), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC), dx);
+        const __m512d dy = _mm512_sub_pd(yi, ld(in.y));
+        const __m512d r2raw = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+        __mmask8 near = _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(lanes, r2raw, rc2, _CMP_LT_OQ), r2raw, zero,
+                                                _CMP_GT_OQ);
+        if (near == 0) continue;
+        __m512i ph = _mm512_setzero_si512();
+        __mmask8 store = near;  // lanes whose j receives its share (not walls)
+        if constexpr (Rep || Walls)
+            ph = _mm512_inserti64x4(_mm512_zextsi256_si512(_mm256_cvtepi32_epi64(_mm_maskz_loadu_epi32(mlo, in.phase + lo))),
+                                    _mm256_cvtepi32_epi64(_mm_maskz_loadu_epi32(mhi, in.phase + hi)), 1);
+        if constexpr (Walls) {
+            store = _mm512_mask_cmpneq_epi64_mask(near, ph, wallPhase);
+            if (pi.wall) near = store;
             if (near == 0) continue;
-            const __m512d r2 = _mm512_mask_blend_pd(near, one, r2raw);
-            // 1/r: estimate, two Newton steps y <- y (3/2 - r2/2 y^2).
-            __m512d ir = _mm512_rsqrt14_pd(r2);
-            const __m512d hr2 = _mm512_mul_pd(half, r2);
-            ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
-            ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
-            const __m512d q = _mm512_mul_pd(_mm512_mul_pd(r2, ir), invH);
-            const __m512d t = _mm512_sub_pd(two, q);
-            const __m512d F = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, one, _CMP_LT_OQ),
-                                                   _mm512_mul_pd(_mm512_mul_pd(fOut, _mm512_mul_pd(t, t)), ir),
-                                                   _mm512_fmadd_pd(fInB, q, fInA));
-            const __m512d mj = _mm512_maskz_loadu_pd(near, in.m + j);
-            const __m512d dvx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(near, in.vx + j));
-            const __m512d dvy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(near, in.vy + j));
-            const __m512d Fm = _mm512_mul_pd(F, mj);
-            sr = _mm512_mask3_fmadd_pd(Fm, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)), sr, near);
-            const __m512d P = _mm512_mul_pd(F, _mm512_fmadd_pd(mj, pri, _mm512_maskz_loadu_pd(near, in.mP + j)));
-            // 1/(r^2 + eta^2): estimate, two Newton steps z <- z + z (1 - d z).
-            const __m512d d = _mm512_add_pd(r2, eta2);
-            __m512d z = _mm512_rcp14_pd(d);
-            z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
-            z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
-            const __m512d V = _mm512_mul_pd(
-                _mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
-                _mm512_fmadd_pd(mui, _mm512_maskz_loadu_pd(near, in.mRho + j), _mm512_maskz_loadu_pd(near, in.muMRho + j)));
-            __m512d tx = _mm512_fnmadd_pd(P, dx, _mm512_mul_pd(V, _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(near, in.vvx + j))));
-            __m512d ty = _mm512_fnmadd_pd(P, dy, _mm512_mul_pd(V, _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(near, in.vvy + j))));
-            if constexpr (Rep) {
-                const __m512i ph = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(near, in.phase + j));
-                const __m512d r0sq = _mm512_permutexvar_pd(ph, tabR);
-                const __mmask8 close = _mm512_mask_cmp_pd_mask(near, r2, r0sq, _CMP_LT_OQ);
-                if (close != 0) {
-                    const __m512d ir2 = _mm512_mul_pd(ir, ir);
-                    const __m512d s2 = _mm512_mul_pd(r0sq, ir2);
-                    const __m512d s4 = _mm512_mul_pd(s2, s2);
-                    const __m512d br = _mm512_fmsub_pd(_mm512_mul_pd(s4, s4), s4, s4);
-                    const __m512d g = _mm512_mul_pd(_mm512_mul_pd(_mm512_permutexvar_pd(ph, tabD), br), ir2);
-                    tx = _mm512_mask3_fmadd_pd(g, dx, tx, close);
-                    ty = _mm512_mask3_fmadd_pd(g, dy, ty, close);
-                }
-            }
-            sx = _mm512_mask_add_pd(sx, near, sx, tx);
-            sy = _mm512_mask_add_pd(sy, near, sy, ty);
         }
+        const __m512d r2 = _mm512_mask_blend_pd(near, one, r2raw);
+        // 1/r: estimate, two Newton steps y <- y (3/2 - r2/2 y^2).
+        __m512d ir = _mm512_rsqrt14_pd(r2);
+        const __m512d hr2 = _mm512_mul_pd(half, r2);
+        ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
+        ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
+        const __m512d q = _mm512_mul_pd(_mm512_mul_pd(r2, ir), invH);
+        const __m512d t = _mm512_sub_pd(two, q);
+        const __m512d F = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, one, _CMP_LT_OQ),
+                                               _mm512_mul_pd(_mm512_mul_pd(fOut, _mm512_mul_pd(t, t)), ir),
+                                               _mm512_fmadd_pd(fInB, q, fInA));
+        const __m512d dvx = _mm512_sub_pd(vxi, ld(in.vx));
+        const __m512d dvy = _mm512_sub_pd(vyi, ld(in.vy));
+        const __m512d C = _mm512_mul_pd(F, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)));
+        const __m512d P = _mm512_mul_pd(F, _mm512_add_pd(pri, ld(in.pr)));
+        // 1/(r^2 + eta^2): estimate, two Newton steps z <- z + z (1 - d z).
+        const __m512d d = _mm512_add_pd(r2, eta2);
+        __m512d z = _mm512_rcp14_pd(d);
+        z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
+        z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
+        const __m512d V = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
+                                        _mm512_fmadd_pd(mui, ld(in.ir), ld(in.muIr)));
+        __m512d wdvx = dvx, wdvy = dvy;
+        if constexpr (Walls) {
+            wdvx = _mm512_sub_pd(vvxi, ld(in.vvx));
+            wdvy = _mm512_sub_pd(vvyi, ld(in.vvy));
+        }
+        const __m512d tx = _mm512_fnmadd_pd(P, dx, _mm512_mul_pd(V, wdvx));
+        const __m512d ty = _mm512_fnmadd_pd(P, dy, _mm512_mul_pd(V, wdvy));
+        const __m512d mj = ld(in.m);
+        __m512d six = _mm512_mul_pd(mj, tx), siy = _mm512_mul_pd(mj, ty);
+        __m512d sjx = _mm512_mul_pd(mi, tx), sjy = _mm512_mul_pd(mi, ty);
+        if constexpr (Rep) {
+            const __m512d r0sq = _mm512_permutexvar_pd(ph, tabR);
+            const __mmask8 close = _mm512_mask_cmp_pd_mask(near, r2, r0sq, _CMP_LT_OQ);
+            if (close != 0) {
+                const __m512d ir2 = _mm512_mul_pd(ir, ir);
+                const __m512d s2 = _mm512_mul_pd(r0sq, ir2);
+                const __m512d s4 = _mm512_mul_pd(s2, s2);
+                const __m512d g = _mm512_mul_pd(_mm512_fmsub_pd(_mm512_mul_pd(s4, s4), s4, s4), ir2);
+                const __m512d gi = _mm512_mul_pd(_mm512_permutexvar_pd(ph, tabD), g);
+                const __m512d gj = _mm512_mul_pd(_mm512_permutexvar_pd(ph, tabDj), g);
+                six = _mm512_mask3_fmadd_pd(gi, dx, six, close);
+                siy = _mm512_mask3_fmadd_pd(gi, dy, siy, close);
+                sjx = _mm512_mask3_fmadd_pd(gj, dx, sjx, close);
+                sjy = _mm512_mask3_fmadd_pd(gj, dy, sjy, close);
+            }
+        }
+        sr = _mm512_mask3_fmadd_pd(mj, C, sr, near);
+        sx = _mm512_mask_add_pd(sx, near, sx, six);
+        sy = _mm512_mask_add_pd(sy, near, sy, siy);
+        // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
+        const auto slo = static_cast<__mmask8>(store & 0xF), shi = static_cast<__mmask8>(store >> 4);
+        auto addTo = [&](Real* p, __m512d c) {
+            _mm256_mask_storeu_pd(p + lo, slo, _mm256_add_pd(_mm256_maskz_loadu_pd(slo, p + lo), _mm512_castpd512_pd256(c)));
+            _mm256_mask_storeu_pd(p + hi, shi, _mm256_add_pd(_mm256_maskz_loadu_pd(shi, p + hi), _mm512_extractf64x4_pd(c, 1)));
+        };
+        auto subFrom = [&](Real* p, __m512d c) {
+            _mm256_mask_storeu_pd(p + lo, slo, _mm256_sub_pd(_mm256_maskz_loadu_pd(slo, p + lo), _mm512_castpd512_pd256(c)));
+            _mm256_mask_storeu_pd(p + hi, shi, _mm256_sub_pd(_mm256_maskz_loadu_pd(shi, p + hi), _mm512_extractf64x4_pd(c, 1)));
+        };
+        addTo(in.drho, _mm512_mul_pd(mi, C));
+        subFrom(in.ax, sjx);
+        subFrom(in.ay, sjy);
     }
     drho = _mm512_reduce_add_pd(sr);
     ax = _mm512_reduce_add_pd(sx);
@@ -153,6 +209,14 @@ void pairSumsAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
 #endif
 
 }  // namespace
+
+FluidForces::FluidForces(FluidParams params) : params_(params), kernel_(params.h) {
+    // The pair loop takes one cut-off per phase pair for both directions.
+    for (std::size_t a = 0; a < kPhaseCount; ++a)
+        for (std::size_t b = 0; b < kPhaseCount; ++b)
+            if (params_.repulsion[a][b].strength > 0 && params_.repulsion[b][a].strength > 0)
+                RBCSPH_CHECK_EQ(params_.repulsion[a][b].r0, params_.repulsion[b][a].r0);
+}
 
 void FluidForces::computePressure(ParticleSet& ps) const {
     const std::size_t n = ps.size();
@@ -227,59 +291,113 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
     }
 }
 
-void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list) {
+void FluidForces::refreshPairFlags(const ParticleSet& ps, const neighbor::StripList& list) {
+    const std::size_t n = ps.size();
+    pairFlags_.assign(n, 0);
+    const auto& rep = params_.repulsion;
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto a = static_cast<std::size_t>(ps.phase[i]);
+        std::uint8_t f = list.nearEdge(i) ? kWrap : 0;
+        if (ps.phase[i] == kWall) f |= kWalls;
+        const auto* qd = list.quads(i);
+        const auto* mk = list.quadMasks(i);
+        for (std::uint32_t k = 0; k < list.quadCount(i); ++k)
+            for (std::uint32_t lane = 0; lane < 8; ++lane) {
+                if (!(mk[k] >> lane & 1u)) continue;
+                const std::uint32_t j = lane < 4 ? qd[k].lo + lane : qd[k].hi + lane - 4;
+                const auto b = static_cast<std::size_t>(ps.phase[j]);
+                if (ps.phase[j] == kWall) f |= kWalls;
+                if (rep[a][b].strength > 0 || rep[b][a].strength > 0) f |= kRep;
+            }
+        pairFlags_[i] = f;
+    }
+    flagsGeneration_ = list.generation();
+}
+
+void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
+                               const std::array<Vec2, kPhaseCount>& bodyForce) {
     RBCSPH_CHECK_GE(list.cutoff(), kernel_.support() * (1.0 - 1e-12));
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     const std::size_t n = ps.size();
-    for (auto* v : {&pOverRho2_, &invRho_, &mu_, &vvx_, &vvy_, &mP_, &mRho_, &muMRho_}) v->resize(n);
-    const auto wall = static_cast<std::int32_t>(Phase::Wall);
-    // Once per particle: p/rho^2, 1/rho, mu, and the j-side products (no divisions in the loop).
+    if (flagsGeneration_ != list.generation() || pairFlags_.size() != n) refreshPairFlags(ps, list);
+    for (auto* v : {&pOverRho2_, &invRho_, &mu_, &vvx_, &vvy_}) v->resize(n);
+    // Once per particle: p/rho^2, 1/rho, mu/rho, the viscous velocity (walls: Adami's
+    // extrapolated one), so the loop holds no divisions; the rates start from the body force.
+    std::vector<Real>& muIr = mu_;
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
+        const auto ph = static_cast<std::size_t>(ps.phase[i]);
         const Real ir = 1.0 / ps.rho[i];
-        const Real mu = params_.phases.mu[static_cast<std::size_t>(ps.phase[i])];
         invRho_[i] = ir;
         pOverRho2_[i] = ps.p[i] * ir * ir;
-        mu_[i] = mu;
-        mP_[i] = ps.mass[i] * pOverRho2_[i];
-        mRho_[i] = ps.mass[i] * ir;
-        muMRho_[i] = mu * mRho_[i];
-        const bool w = ps.phase[i] == wall;
+        muIr[i] = params_.phases.mu[ph] * ir;
+        const bool w = ps.phase[i] == kWall;
         vvx_[i] = w ? ps.wvx[i] : ps.vx[i];
         vvy_[i] = w ? ps.wvy[i] : ps.vy[i];
+        ps.drho[i] = 0;
+        ps.ax[i] = w ? 0.0 : bodyForce[ph].x;
+        ps.ay[i] = w ? 0.0 : bodyForce[ph].y;
     }
     const CubicSpline2D& k = kernel_;
-    PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), vvx_.data(), vvy_.data(), ps.mass.data(),
-                  mP_.data(), mRho_.data(), muMRho_.data(), ps.phase.data(),
-                  list.cutoff() < k.support() ? list.cutoff() * list.cutoff() : k.support() * k.support(),
-                  params_.etaFactor * params_.h * params_.h, k.invH, -3.0 * k.sigma * k.invH * k.invH,
-                  2.25 * k.sigma * k.invH * k.invH, -0.75 * k.sigma * k.invH, list.box().lx(), 1.0 / list.box().lx()};
-    std::array<bool, kPhaseCount> repRow{};
-    for (std::size_t a = 0; a < kPhaseCount; ++a)
-        for (std::size_t b = 0; b < kPhaseCount; ++b) repRow[a] = repRow[a] || params_.repulsion[a][b].strength > 0;
-
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-        if (ps.phase[i] == wall) { ps.drho[i] = 0; ps.ax[i] = 0; ps.ay[i] = 0; continue; }
-        const auto ph = static_cast<std::size_t>(ps.phase[i]);
-        const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], pOverRho2_[i], invRho_[i], mu_[i], &params_.repulsion[ph]};
-        const bool wrap = list.nearEdge(i), rep = repRow[ph];
+    const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), vvx_.data(), vvy_.data(),
+                        ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr.data(), ps.phase.data(),
+                        ps.drho.data(), ps.ax.data(), ps.ay.data(),
+                        list.cutoff() < k.support() ? list.cutoff() * list.cutoff() : k.support() * k.support(),
+                        params_.etaFactor * params_.h * params_.h, k.invH, -3.0 * k.sigma * k.invH * k.invH,
+                        2.25 * k.sigma * k.invH * k.invH, -0.75 * k.sigma * k.invH, list.box().lx(),
+                        1.0 / list.box().lx()};
+    const auto& rep = params_.repulsion;
+    const bool scalar = scalarPairLoop_;
+    auto particle = [&](std::size_t i) {
+        const auto a = static_cast<std::size_t>(ps.phase[i]);
+        PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], vvx_[i], vvy_[i], ps.mass[i], pOverRho2_[i], invRho_[i],
+                 params_.phases.mu[a], ps.phase[i] == kWall, {}, {}, {}};
+        const std::uint8_t f = pairFlags_[i];
+        if (f & kRep)
+            for (std::size_t b = 0; b < kPhaseCount; ++b) {
+                pi.D[b] = rep[a][b].strength;
+                pi.Dj[b] = rep[b][a].strength;
+                const Real r0 = rep[a][b].strength > 0 ? rep[a][b].r0 : rep[b][a].r0;
+                pi.r0sq[b] = r0 * r0;
+            }
+        const auto* qd = list.quads(i);
+        const auto* mk = list.quadMasks(i);
+        const std::uint32_t nq = list.quadCount(i);
         Real drho = 0, ax = 0, ay = 0;
 #if defined(__AVX512F__)
-        if (wrap) {
-            if (rep) pairSumsAvx512<true, true>(in, pi, list.ranges(i), list.rangeCount(i), drho, ax, ay);
-            else pairSumsAvx512<true, false>(in, pi, list.ranges(i), list.rangeCount(i), drho, ax, ay);
-        } else {
-            if (rep) pairSumsAvx512<false, true>(in, pi, list.ranges(i), list.rangeCount(i), drho, ax, ay);
-            else pairSumsAvx512<false, false>(in, pi, list.ranges(i), list.rangeCount(i), drho, ax, ay);
-        }
-#else
-        if (wrap) pairSumsScalar<true>(in, pi, list.ranges(i), list.rangeCount(i), rep, drho, ax, ay);
-        else pairSumsScalar<false>(in, pi, list.ranges(i), list.rangeCount(i), rep, drho, ax, ay);
+        if (!scalar) {
+            switch (f) {
+                case 0: pairHalfAvx512<false, false, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                case kWrap: pairHalfAvx512<true, false, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                case kRep: pairHalfAvx512<false, true, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                case kWrap | kRep: pairHalfAvx512<true, true, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                case kWalls: pairHalfAvx512<false, false, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                case kWrap | kWalls: pairHalfAvx512<true, false, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                case kRep | kWalls: pairHalfAvx512<false, true, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                default: pairHalfAvx512<true, true, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
+            }
+        } else
 #endif
-        ps.drho[i] = drho;
-        ps.ax[i] = ax;
-        ps.ay[i] = ay;
+        {
+            if (f & kWrap) pairHalfScalar<true>(in, pi, qd, mk, nq, drho, ax, ay);
+            else pairHalfScalar<false>(in, pi, qd, mk, nq, drho, ax, ay);
+        }
+        if (!pi.wall) {
+            ps.drho[i] += drho;
+            ps.ax[i] += ax;
+            ps.ay[i] += ay;
+        }
+    };
+    // Blocks of strips: even ones at the same time (each writes only itself and the next
+    // block), then odd ones; inside a block, particles in index order. The order every sum
+    // is made in is fixed by the list alone, not by the threads.
+    const std::size_t nb = list.blockCount();
+#pragma omp parallel if (n >= kParallelMinParticles)
+    for (std::size_t colour = 0; colour < 2; ++colour) {
+#pragma omp for schedule(static)
+        for (std::size_t b = colour; b < nb; b += 2)
+            for (std::size_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) particle(i);
     }
 }
 

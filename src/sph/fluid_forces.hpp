@@ -8,8 +8,10 @@
 ///               + sum_j [repulsion wired for (phase_i, phase_j)]
 /// Wall particles j enter with their Adami 2012 pressure and density, their prescribed velocity
 /// in the continuity equation and their extrapolated velocity (wvx, wvy) in the viscous term.
-/// Only non-wall particles are updated. Each i sums over its own neighbours (a gather, no
-/// atomics), so results do not depend on the thread count.
+/// Only non-wall particles are updated. Over a StripList each pair is visited once (Newton's third
+/// law: i's share summed in registers, j's added to memory) in an order fixed by the list, so
+/// results do not depend on the thread count; over a CellList (the reference) each i sums its
+/// own neighbours.
 #include <array>
 #include <vector>
 
@@ -54,7 +56,7 @@ struct FluidParams {
 
 class FluidForces {
 public:
-    explicit FluidForces(FluidParams params) : params_(params), kernel_(params.h) {}
+    explicit FluidForces(FluidParams params);
 
     const FluidParams& params() const noexcept { return params_; }
     const CubicSpline2D& kernel() const noexcept { return kernel_; }
@@ -65,20 +67,30 @@ public:
     /// Precondition: pressures are current, the cell list was built on the current positions
     /// with cutoff >= 2h.
     void computeRates(ParticleSet& ps, const neighbor::CellList& cells);
-    /// The same sums over a StripList (the Simulation's path): per-particle quantities once,
-    /// then a branch-free loop over contiguous candidate ranges (AVX-512 where the build has it:
-    /// square root and divisions by hardware estimates refined by two Newton steps, i.e. to
-    /// round-off). Precondition: the list is valid for the current positions (no particle moved
-    /// more than skin/2 since its build) with cutoff >= 2h.
-    void computeRates(ParticleSet& ps, const neighbor::StripList& list);
+    /// The same sums over a StripList's half list (the Simulation's path), plus the body-force
+    /// acceleration per phase (m/s^2) on non-wall particles: per-particle quantities once, then
+    /// a branch-free loop over the list's quads (AVX-512 where the build has it: square root
+    /// and divisions by hardware estimates refined by two Newton steps, i.e. to round-off),
+    /// each pair once. Precondition: the list is valid for the current positions (no particle
+    /// moved more than skin/2 since its build) with cutoff >= 2h.
+    void computeRates(ParticleSet& ps, const neighbor::StripList& list,
+                      const std::array<Vec2, kPhaseCount>& bodyForce = {});
+    /// Run the scalar pair loop even where the build has the vector one (tests, benchmarks).
+    void useScalarPairLoop(bool on) noexcept { scalarPairLoop_ = on; }
 
 private:
+    void refreshPairFlags(const ParticleSet& ps, const neighbor::StripList& list);
+
     FluidParams params_;
     CubicSpline2D kernel_;
-    std::vector<Real> pOverRho2_, invRho_, mu_;
-    // Per particle j, for the pair loop: viscous velocity (walls: Adami's extrapolated one),
-    // m p/rho^2, m/rho, mu m/rho.
-    std::vector<Real> vvx_, vvy_, mP_, mRho_, muMRho_;
+    std::vector<Real> pOverRho2_, invRho_, mu_;  // the StripList path keeps mu/rho in mu_
+    // Per particle, for the pair loop: viscous velocity (walls: Adami's extrapolated one).
+    std::vector<Real> vvx_, vvy_;
+    // Per particle, per list build: which variant of the pair loop its candidates need.
+    static constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4;
+    std::vector<std::uint8_t> pairFlags_;
+    std::uint64_t flagsGeneration_ = ~std::uint64_t{0};
+    bool scalarPairLoop_ = false;
 };
 
 }  // namespace rbcsph::sph

@@ -1,0 +1,136 @@
+// The half list (Newton's third law) and the pair loop over it. The half list holds each pair
+// of the full list exactly once, with j > i, and a particle of block b only meets blocks b and
+// b + 1 (what makes the two-colour parallel loop race-free). The rates over it, vector and
+// scalar kernels, equal the cell-list loop (each i gathering its own neighbours: the plain
+// formula of sph/fluid_forces.hpp) in a disordered four-phase state with moving walls,
+// repulsion between phases of different masses and particles across the periodic seam.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "boundary/wall_adami2012.hpp"
+#include "neighbor/cell_list.hpp"
+#include "neighbor/strip_list.hpp"
+#include "sph/fluid_forces.hpp"
+
+using namespace rbcsph;
+
+namespace {
+constexpr Real kDx = 0.2e-6;
+
+/// A jittered lattice (spacing dx, jitter 0.3 dx) in a 10 dx-long periodic channel with 3 wall
+/// rows per side; fluid phases in bands, random velocities, densities within 2 %.
+struct Messy {
+    Box box{0.0, 10 * kDx, -3 * kDx, 23 * kDx};
+    ParticleSet ps;
+    sph::FluidParams fp;
+    Messy() {
+        std::mt19937 gen(5);
+        std::uniform_real_distribution<Real> jit(-0.3 * kDx, 0.3 * kDx), uv(-1e-3, 1e-3), ur(-0.02, 0.02);
+        const std::array<Real, kPhaseCount> rho0{1025, 1100, 1098, 1025};
+        std::int64_t id = 0;
+        for (int r = 0; r < 26; ++r)
+            for (int c = 0; c < 10; ++c) {
+                const bool wall = r < 3 || r >= 23;
+                const Phase ph = wall ? Phase::Wall : r < 9 ? Phase::Plasma : r < 12 ? Phase::Membrane : r < 18 ? Phase::Cytoplasm : Phase::Plasma;
+                const auto k = static_cast<std::size_t>(ph);
+                Vec2 pos{(c + 0.5) * kDx, (r - 2.5) * kDx};
+                if (!wall) pos += Vec2{jit(gen), jit(gen)};
+                pos.x = box.wrapX(pos.x);
+                const Vec2 v = wall ? Vec2{r < 3 ? -2e-3 : 2e-3, 0} : Vec2{uv(gen), uv(gen)};
+                ps.add({pos, v, rho0[k] * (1 + (wall ? 0.0 : ur(gen))), rho0[k] * kDx * kDx, ph, id++});
+            }
+        fp.h = 1.5 * kDx;
+        fp.eos = sph::Eos{sph::EosKind::Tait, 10.0, 5.0};
+        fp.phases.rho0 = rho0;
+        fp.phases.mu = {1e-3, 5e-3, 1e-3, 1e-3};
+        const sph::RepulsionMonaghan1994 rm{100.0, 0.75 * kDx};
+        fp.setRepulsionConservingMomentum(Phase::Plasma, Phase::Membrane, rm, 1025 * kDx * kDx, 1098 * kDx * kDx);
+        fp.setRepulsionConservingMomentum(Phase::Cytoplasm, Phase::Membrane, rm, 1100 * kDx * kDx, 1098 * kDx * kDx);
+        fp.setRepulsion(Phase::Plasma, Phase::Wall, {50.0, kDx});
+    }
+};
+
+Real maxAbs(const std::vector<Real>& v) {
+    Real m = 0;
+    for (Real a : v) m = std::max(m, std::fabs(a));
+    return m;
+}
+}  // namespace
+
+TEST(HalfList, EachPairOnceWithTheLargerIndexAndOnlyInTheNextBlock) {
+    Messy m;
+    const Real rc = 2 * m.fp.h, skin = 0.05 * rc;
+    neighbor::StripList l;
+    m.ps.permute(l.sortOrder(m.box, rc, skin, m.ps.x, m.ps.y));
+    l.build(m.box, rc, skin, m.ps.x, m.ps.y);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> full, half;
+    for (std::uint32_t i = 0; i < m.ps.size(); ++i) {
+        l.forEachNeighbor(i, m.ps.x.data(), m.ps.y.data(), [&](std::uint32_t j, Real, Real, Real) {
+            if (j > i) full.insert({i, j});
+        });
+        l.forEachHalfNeighbor(i, m.ps.x.data(), m.ps.y.data(), [&](std::uint32_t j, Real, Real, Real) {
+            EXPECT_GT(j, i);
+            EXPECT_TRUE(half.insert({i, j}).second) << "pair listed twice: " << i << ", " << j;
+        });
+    }
+    EXPECT_EQ(half, full);
+    EXPECT_GT(half.size(), 2000u);  // ~12 pairs per particle: the test has pairs to check
+    ASSERT_GE(l.blockCount(), 2u);
+    for (std::size_t b = 0; b < l.blockCount(); ++b) {
+        const std::uint32_t limit = l.blockBegin(std::min(b + 2, l.blockCount()));
+        for (std::uint32_t i = l.blockBegin(b); i < l.blockBegin(b + 1); ++i)
+            for (std::uint32_t k = 0; k < l.quadCount(i); ++k) {
+                const auto q = l.quads(i)[k];
+                const std::uint8_t mk = l.quadMasks(i)[k];
+                for (std::uint32_t lane = 0; lane < 8; ++lane) {
+                    if (mk >> lane & 1u) { EXPECT_LT((lane < 4 ? q.lo + lane : q.hi + lane - 4), limit); }
+                }
+            }
+    }
+}
+
+TEST(HalfList, RatesEqualTheGatherOverTheCellList) {
+    Messy m;
+    sph::FluidForces ff(m.fp);
+    const Real rc = ff.kernel().support(), skin = 0.05 * rc;
+    neighbor::StripList l;
+    m.ps.permute(l.sortOrder(m.box, rc, skin, m.ps.x, m.ps.y));
+    l.build(m.box, rc, skin, m.ps.x, m.ps.y);
+    // Move particles by up to 0.3 skin, some across the seam: the list stays valid.
+    std::mt19937 gen(9);
+    std::uniform_real_distribution<Real> d(-0.2 * skin, 0.2 * skin);
+    for (std::size_t i = 0; i < m.ps.size(); ++i)
+        if (m.ps.phase[i] != static_cast<std::int32_t>(Phase::Wall)) {
+            m.ps.x[i] = m.box.wrapX(m.ps.x[i] + d(gen));
+            m.ps.y[i] += d(gen);
+        }
+    ASSERT_FALSE(l.needsRebuild(m.ps.x, m.ps.y));
+    neighbor::CellList cells;
+    cells.build(m.box, rc, m.ps.x, m.ps.y);
+    ff.computePressure(m.ps);
+    boundary::updateWallsAdami2012(m.ps, cells, ff, {});
+
+    ParticleSet ref = m.ps;
+    ff.computeRates(ref, cells);
+    for (bool scalar : {false, true}) {
+        ParticleSet got = m.ps;
+        ff.useScalarPairLoop(scalar);
+        ff.computeRates(got, l);
+        // Tolerance: the two loops add the same terms in different orders; with ~24 terms per
+        // particle of either sign the round-off is a few 1e-16 of the largest term. 1e-12 of
+        // the largest rate leaves room for that and catches any missing or doubled pair
+        // (one pair is >1e-3 of a rate here).
+        for (auto f : {&ParticleSet::drho, &ParticleSet::ax, &ParticleSet::ay}) {
+            const Real scale = maxAbs(ref.*f);
+            ASSERT_GT(scale, 0.0);
+            for (std::size_t i = 0; i < ref.size(); ++i)
+                ASSERT_NEAR((got.*f)[i], (ref.*f)[i], 1e-12 * scale)
+                    << (scalar ? "scalar" : "vector") << " loop, particle " << i << " phase " << ref.phase[i];
+        }
+    }
+}
