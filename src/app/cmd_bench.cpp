@@ -136,6 +136,8 @@ io::Json measure(const std::string& problem, int threads, const BenchArgs& a) {
     j.set("warmup_steps", warm);
     j.set("neighbour_builds", s.neighbourBuilds());
     j.set("candidates_per_particle", static_cast<double>(s.neighbours().candidateCount()) / n);
+    j.set("half_list_batches_per_particle", static_cast<double>(s.neighbours().batchTotal()) / n);
+    j.set("half_list_lanes_per_particle", static_cast<double>(s.neighbours().batchLanesUsed()) / n);
     j.set("particle_steps_per_second", median(rates));
     j.set("particle_steps_per_second_min", *std::min_element(rates.begin(), rates.end()));
     j.set("particle_steps_per_second_max", *std::max_element(rates.begin(), rates.end()));
@@ -156,8 +158,9 @@ io::Json measure(const std::string& problem, int threads, const BenchArgs& a) {
     j.set("phases", phases);
     j.set("peak_rss_kib", peakRssKiB());
     j.set("peak_rss_bytes_per_particle", static_cast<double>(peakRssKiB()) * 1024.0 / n);
-    std::fprintf(stderr, "%-16s N=%8.0f threads=%d steps=%lld builds=%lld: %7.3f M particle-steps/s [%.3f-%.3f];%s\n",
-                 problem.c_str(), n, threads, steps, s.neighbourBuilds(), median(rates) / 1e6,
+    std::fprintf(stderr, "%-16s N=%8.0f threads=%d steps=%lld builds=%lld batches=%.2f: %7.3f M particle-steps/s [%.3f-%.3f];%s\n",
+                 problem.c_str(), n, threads, steps, s.neighbourBuilds(),
+                 static_cast<double>(s.neighbours().batchTotal()) / n, median(rates) / 1e6,
                  *std::min_element(rates.begin(), rates.end()) / 1e6,
                  *std::max_element(rates.begin(), rates.end()) / 1e6, line.c_str());
     if (!a.dump.empty()) dumpState(s, a.dump);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <numeric>
 
@@ -105,38 +106,49 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
         // Near the periodic edge now or after moving skin/2: distances need the minimum image.
         nearEdge_[i] = (xi - R - skin < box.xlo || xi + R + skin >= box.xhi) ? 1 : 0;
     }
-    // The half list: the ranges clipped to j > i, cut into windows of 4, two windows a quad.
-    auto halves = [&](std::size_t i, auto&& emit) {
+    // The half list: the ranges clipped to j > i, packed in order into batches of 8 lanes of
+    // at most two runs each (a run that does not fit goes on in the next batch).
+    auto pack = [&](std::size_t i, auto&& emit) {
         const Range* r = ranges(i);
+        Batch cur;
+        std::uint32_t used = 0;
         for (std::uint32_t k = 0; k < count_[i]; ++k)
-            for (std::uint32_t j = std::max(r[k].begin, static_cast<std::uint32_t>(i) + 1); j < r[k].end; j += 4)
-                emit(j, std::min<std::uint32_t>(4, r[k].end - j));
-    };
-    quadStart_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t h = 0;
-        halves(i, [&](std::uint32_t, std::uint32_t) { ++h; });
-        quadStart_[i + 1] = (h + 1) / 2;
-    }
-    std::partial_sum(quadStart_.begin(), quadStart_.end(), quadStart_.begin());
-    quads_.assign(quadStart_[n], Quad{});
-    quadMask_.assign(quadStart_[n], 0);
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t h = 0, q = quadStart_[i];
-        halves(i, [&](std::uint32_t j, std::uint32_t len) {
-            const auto bits = static_cast<std::uint8_t>((1u << len) - 1u);
-            if (h % 2 == 0) {
-                quads_[q] = Quad{j, j};
-                quadMask_[q] = bits;
-            } else {
-                quads_[q].hi = j;
-                quadMask_[q] = static_cast<std::uint8_t>(quadMask_[q] | bits << 4);
-                ++q;
+            for (std::uint32_t j = std::max(r[k].begin, static_cast<std::uint32_t>(i) + 1); j < r[k].end;) {
+                const std::uint32_t take = std::min(r[k].end - j, 8 - used);
+                const auto bits = static_cast<std::uint8_t>(((1u << take) - 1u) << used);
+                if (cur.loMask == 0) {
+                    cur.lo = j;  // the first run starts at lane 0
+                    cur.loMask = bits;
+                } else {
+                    cur.hiBase = static_cast<std::int32_t>(j) - static_cast<std::int32_t>(used);
+                    cur.hiMask = bits;
+                }
+                used += take;
+                j += take;
+                if (used == 8 || cur.hiMask != 0) {
+                    emit(cur);
+                    cur = Batch{};
+                    used = 0;
+                }
             }
-            ++h;
-        });
+        if (used > 0) {
+            cur.hiBase = static_cast<std::int32_t>(cur.lo);
+            emit(cur);
+        }
+    };
+    batchStart_.assign(n + 1, 0);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t c = 0;
+        pack(i, [&](const Batch&) { ++c; });
+        batchStart_[i + 1] = c;
+    }
+    std::partial_sum(batchStart_.begin(), batchStart_.end(), batchStart_.begin());
+    batches_.resize(batchStart_[n]);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        Batch* out = batches_.data() + batchStart_[i];
+        pack(i, [&](const Batch& bt) { *out++ = bt; });
     }
     blockStart_.clear();
     for (int s = 0; s < strips_; s += 4) blockStart_.push_back(stripStart_[static_cast<std::size_t>(s)]);
@@ -167,6 +179,12 @@ std::size_t StripList::candidateCount() const {
     std::size_t c = 0;
     for (std::size_t i = 0; i < count_.size(); ++i)
         for (std::uint32_t k = 0; k < count_[i]; ++k) c += ranges(i)[k].end - ranges(i)[k].begin;
+    return c;
+}
+
+std::size_t StripList::batchLanesUsed() const {
+    std::size_t c = 0;
+    for (const Batch& b : batches_) c += static_cast<std::size_t>(std::popcount(b.mask()));
     return c;
 }
 

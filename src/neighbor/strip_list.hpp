@@ -16,8 +16,8 @@
 ///
 /// The half list (Newton's third law): since particles are sorted by strip, the candidates j > i
 /// of i are its ranges clipped to indices above i, and each pair appears in exactly one of the
-/// two half lists. They are stored as `Quad`s, vectors of 8 lanes made of two windows of up to
-/// 4 consecutive indices each (short ranges share a vector). A particle of strip s only meets
+/// two half lists. They are stored as `Batch`es, vectors of 8 lanes filled in order from up to
+/// two runs of consecutive indices (short ranges share a vector, long ones are split). A particle of strip s only meets
 /// candidates of strips s..s+3, so `blocks` of 4 strips (contiguous index ranges) touch only
 /// themselves and the next block: the even blocks can be processed at the same time, then the
 /// odd ones, and every particle's sums come in the same order whatever the thread count.
@@ -64,14 +64,24 @@ public:
     /// Total candidates over all particles (for the benchmarks).
     std::size_t candidateCount() const;
 
-    /// Eight lanes of the half list: lanes 0-3 are indices lo..lo+3, lanes 4-7 hi..hi+3, lane k
-    /// used where bit k of the quad's mask is set.
-    struct Quad {
-        std::uint32_t lo = 0, hi = 0;
+    /// Eight lanes of the half list from up to two runs of consecutive indices: lane k is index
+    /// lo + k where bit k of loMask is set, hiBase + k where bit k of hiMask is set (the second
+    /// run starts at lane popcount(loMask); hiBase may be up to 7 below 0). A vector loop loads
+    /// each array with two masked loads and stores j's share with two masked stores.
+    struct Batch {
+        std::uint32_t lo = 0;
+        std::int32_t hiBase = 0;
+        std::uint8_t loMask = 0, hiMask = 0;
+        std::uint8_t mask() const noexcept { return static_cast<std::uint8_t>(loMask | hiMask); }
+        std::uint32_t index(std::uint32_t lane) const noexcept {
+            return (loMask >> lane & 1u) ? lo + lane : static_cast<std::uint32_t>(hiBase + static_cast<std::int32_t>(lane));
+        }
     };
-    std::uint32_t quadCount(std::size_t i) const noexcept { return quadStart_[i + 1] - quadStart_[i]; }
-    const Quad* quads(std::size_t i) const noexcept { return quads_.data() + quadStart_[i]; }
-    const std::uint8_t* quadMasks(std::size_t i) const noexcept { return quadMask_.data() + quadStart_[i]; }
+    std::uint32_t batchCount(std::size_t i) const noexcept { return batchStart_[i + 1] - batchStart_[i]; }
+    const Batch* batches(std::size_t i) const noexcept { return batches_.data() + batchStart_[i]; }
+    /// Total batches, and the lanes they use, over all particles (for the benchmarks).
+    std::size_t batchTotal() const noexcept { return batches_.size(); }
+    std::size_t batchLanesUsed() const;
     /// Blocks of 4 strips: particles [blockBegin(b), blockBegin(b + 1)) of block b have half-list
     /// candidates only in blocks b and b + 1.
     std::size_t blockCount() const noexcept { return blockStart_.empty() ? 0 : blockStart_.size() - 1; }
@@ -86,12 +96,11 @@ public:
         const Real rc2 = cutoff_ * cutoff_;
         const bool wrap = nearEdge_[i] != 0;
         const Real lx = box_.lx(), invLx = 1.0 / lx;
-        const Quad* q = quads(i);
-        const std::uint8_t* mk = quadMasks(i);
-        for (std::uint32_t k = 0; k < quadCount(i); ++k)
+        const Batch* bt = batches(i);
+        for (std::uint32_t k = 0; k < batchCount(i); ++k)
             for (std::uint32_t lane = 0; lane < 8; ++lane) {
-                if (!(mk[k] >> lane & 1u)) continue;
-                const std::uint32_t j = lane < 4 ? q[k].lo + lane : q[k].hi + lane - 4;
+                if (!(bt[k].mask() >> lane & 1u)) continue;
+                const std::uint32_t j = bt[k].index(lane);
                 Real dx = xi - x[j];
                 if (wrap) dx -= lx * std::nearbyint(dx * invLx);
                 const Real dy = yi - y[j];
@@ -129,9 +138,8 @@ private:
     std::vector<std::uint8_t> count_, nearEdge_;
     std::vector<Real> x0_, y0_;              ///< positions at build
     std::vector<std::uint32_t> key_;
-    std::vector<std::uint32_t> quadStart_;  ///< first quad of each particle (+ end)
-    std::vector<Quad> quads_;
-    std::vector<std::uint8_t> quadMask_;
+    std::vector<std::uint32_t> batchStart_;  ///< first batch of each particle (+ end)
+    std::vector<Batch> batches_;
     std::vector<std::uint32_t> blockStart_;  ///< first index of each block of 4 strips (+ end)
     std::uint64_t generation_ = 0;
 };

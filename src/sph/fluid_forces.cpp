@@ -38,13 +38,13 @@ constexpr auto kWall = static_cast<std::int32_t>(Phase::Wall);
 /// Scalar reference of one particle's half-list pairs (any build; the vector loop's lanes in
 /// the same formula).
 template <bool Wrap>
-void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::StripList::Quad* qd,
-                    const std::uint8_t* mk, std::uint32_t nq, Real& drho, Real& ax, Real& ay) {
+void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::StripList::Batch* bt, std::uint32_t nb,
+                    Real& drho, Real& ax, Real& ay) {
     Real sr = 0, sx = 0, sy = 0;
-    for (std::uint32_t k = 0; k < nq; ++k)
+    for (std::uint32_t k = 0; k < nb; ++k)
         for (std::uint32_t lane = 0; lane < 8; ++lane) {
-            if (!(mk[k] >> lane & 1u)) continue;
-            const std::uint32_t j = lane < 4 ? qd[k].lo + lane : qd[k].hi + lane - 4;
+            if (!(bt[k].mask() >> lane & 1u)) continue;
+            const std::uint32_t j = bt[k].index(lane);
             const bool jw = in.phase[j] == kWall;
             if (pi.wall && jw) continue;
             Real dx = pi.x - in.x[j];
@@ -91,8 +91,8 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
 /// or has wall candidates (wall-wall pairs skipped, walls' own rates left alone, their
 /// extrapolated velocity in the viscous term).
 template <bool Wrap, bool Rep, bool Walls>
-void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Quad* qd,
-                    const std::uint8_t* mk, std::uint32_t nq, Real& drho, Real& ax, Real& ay) {
+[[gnu::noinline]] void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Batch* bt, std::uint32_t nb,
+                    Real& drho, Real& ax, Real& ay) {
     const __m512d one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0), half = _mm512_set1_pd(0.5),
                   threeHalves = _mm512_set1_pd(1.5);
     const __m512d xi = _mm512_set1_pd(pi.x), yi = _mm512_set1_pd(pi.y), vxi = _mm512_set1_pd(pi.vx),
@@ -110,14 +110,18 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
     }
     const __m512i wallPhase = _mm512_set1_epi64(kWall);
     __m512d sr = zero, sx = zero, sy = zero;
-    for (std::uint32_t k = 0; k < nq; ++k) {
-        const std::uint32_t lo = qd[k].lo, hi = qd[k].hi;
-        const __mmask8 lanes = mk[k];
-        const auto mlo = static_cast<__mmask8>(lanes & 0xF), mhi = static_cast<__mmask8>(lanes >> 4);
-        auto ld = [&](const Real* p) {
-            return _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_maskz_loadu_pd(mlo, p + lo)),
-                                      _mm256_maskz_loadu_pd(mhi, p + hi), 1);
+    for (std::uint32_t k = 0; k < nb; ++k) {
+        const std::uint32_t lo = bt[k].lo;
+        const std::int32_t hb = bt[k].hiBase;
+        const __mmask8 mlo = bt[k].loMask, mhi = bt[k].hiMask;
+        const auto lanes = static_cast<__mmask8>(mlo | mhi);
+        // Lanes of the second run, read at hiBase + lane (hiBase may lie a few below 0: the
+        // address is formed as an integer, only set lanes are touched).
+        auto hiPtr = [hb](auto* p) {
+            return reinterpret_cast<decltype(p)>(reinterpret_cast<std::intptr_t>(p) +
+                                                 static_cast<std::intptr_t>(hb) * static_cast<std::intptr_t>(sizeof(*p)));
         };
+        auto ld = [&](const Real* p) { return _mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(mlo, p + lo), mhi, hiPtr(p)); };
         __m512d dx = _mm512_sub_pd(xi, ld(in.x));
         if constexpr (Wrap)
             dx = _mm512_fnmadd_pd(
@@ -130,8 +134,7 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
         __m512i ph = _mm512_setzero_si512();
         __mmask8 store = near;  // lanes whose j receives its share (not walls)
         if constexpr (Rep || Walls)
-            ph = _mm512_inserti64x4(_mm512_zextsi256_si512(_mm256_cvtepi32_epi64(_mm_maskz_loadu_epi32(mlo, in.phase + lo))),
-                                    _mm256_cvtepi32_epi64(_mm_maskz_loadu_epi32(mhi, in.phase + hi)), 1);
+            ph = _mm512_cvtepi32_epi64(_mm256_mask_loadu_epi32(_mm256_maskz_loadu_epi32(mlo, in.phase + lo), mhi, hiPtr(in.phase)));
         if constexpr (Walls) {
             store = _mm512_mask_cmpneq_epi64_mask(near, ph, wallPhase);
             if (pi.wall) near = store;
@@ -189,14 +192,16 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
         sx = _mm512_mask_add_pd(sx, near, sx, six);
         sy = _mm512_mask_add_pd(sy, near, sy, siy);
         // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
-        const auto slo = static_cast<__mmask8>(store & 0xF), shi = static_cast<__mmask8>(store >> 4);
+        const auto slo = static_cast<__mmask8>(store & mlo), shi = static_cast<__mmask8>(store & mhi);
         auto addTo = [&](Real* p, __m512d c) {
-            _mm256_mask_storeu_pd(p + lo, slo, _mm256_add_pd(_mm256_maskz_loadu_pd(slo, p + lo), _mm512_castpd512_pd256(c)));
-            _mm256_mask_storeu_pd(p + hi, shi, _mm256_add_pd(_mm256_maskz_loadu_pd(shi, p + hi), _mm512_extractf64x4_pd(c, 1)));
+            const __m512d v = _mm512_add_pd(_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(slo, p + lo), shi, hiPtr(p)), c);
+            _mm512_mask_storeu_pd(p + lo, slo, v);
+            _mm512_mask_storeu_pd(hiPtr(p), shi, v);
         };
         auto subFrom = [&](Real* p, __m512d c) {
-            _mm256_mask_storeu_pd(p + lo, slo, _mm256_sub_pd(_mm256_maskz_loadu_pd(slo, p + lo), _mm512_castpd512_pd256(c)));
-            _mm256_mask_storeu_pd(p + hi, shi, _mm256_sub_pd(_mm256_maskz_loadu_pd(shi, p + hi), _mm512_extractf64x4_pd(c, 1)));
+            const __m512d v = _mm512_sub_pd(_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(slo, p + lo), shi, hiPtr(p)), c);
+            _mm512_mask_storeu_pd(p + lo, slo, v);
+            _mm512_mask_storeu_pd(hiPtr(p), shi, v);
         };
         addTo(in.drho, _mm512_mul_pd(mi, C));
         subFrom(in.ax, sjx);
@@ -300,12 +305,11 @@ void FluidForces::refreshPairFlags(const ParticleSet& ps, const neighbor::StripL
         const auto a = static_cast<std::size_t>(ps.phase[i]);
         std::uint8_t f = list.nearEdge(i) ? kWrap : 0;
         if (ps.phase[i] == kWall) f |= kWalls;
-        const auto* qd = list.quads(i);
-        const auto* mk = list.quadMasks(i);
-        for (std::uint32_t k = 0; k < list.quadCount(i); ++k)
+        const auto* bt = list.batches(i);
+        for (std::uint32_t k = 0; k < list.batchCount(i); ++k)
             for (std::uint32_t lane = 0; lane < 8; ++lane) {
-                if (!(mk[k] >> lane & 1u)) continue;
-                const std::uint32_t j = lane < 4 ? qd[k].lo + lane : qd[k].hi + lane - 4;
+                if (!(bt[k].mask() >> lane & 1u)) continue;
+                const std::uint32_t j = bt[k].index(lane);
                 const auto b = static_cast<std::size_t>(ps.phase[j]);
                 if (ps.phase[j] == kWall) f |= kWalls;
                 if (rep[a][b].strength > 0 || rep[b][a].strength > 0) f |= kRep;
@@ -321,23 +325,45 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     const std::size_t n = ps.size();
     if (flagsGeneration_ != list.generation() || pairFlags_.size() != n) refreshPairFlags(ps, list);
-    for (auto* v : {&pOverRho2_, &invRho_, &mu_, &vvx_, &vvy_}) v->resize(n);
+    for (auto* v : {&pOverRho2_, &invRho_, &mu_, &vvx_, &vvy_, &ownDrho_, &ownAx_, &ownAy_}) v->resize(n);
     // Once per particle: p/rho^2, 1/rho, mu/rho, the viscous velocity (walls: Adami's
     // extrapolated one), so the loop holds no divisions; the rates start from the body force.
     std::vector<Real>& muIr = mu_;
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto ph = static_cast<std::size_t>(ps.phase[i]);
-        const Real ir = 1.0 / ps.rho[i];
-        invRho_[i] = ir;
-        pOverRho2_[i] = ps.p[i] * ir * ir;
-        muIr[i] = params_.phases.mu[ph] * ir;
-        const bool w = ps.phase[i] == kWall;
-        vvx_[i] = w ? ps.wvx[i] : ps.vx[i];
-        vvy_[i] = w ? ps.wvy[i] : ps.vy[i];
-        ps.drho[i] = 0;
-        ps.ax[i] = w ? 0.0 : bodyForce[ph].x;
-        ps.ay[i] = w ? 0.0 : bodyForce[ph].y;
+    {
+        // Raw, unaliased pointers so that the loop vectorises.
+        const Real* __restrict rho = ps.rho.data();
+        const Real* __restrict p = ps.p.data();
+        const Real* __restrict vx = ps.vx.data();
+        const Real* __restrict vy = ps.vy.data();
+        const Real* __restrict wvx = ps.wvx.data();
+        const Real* __restrict wvy = ps.wvy.data();
+        const std::int32_t* __restrict phase = ps.phase.data();
+        Real* __restrict oIr = invRho_.data();
+        Real* __restrict oPr = pOverRho2_.data();
+        Real* __restrict oMuIr = muIr.data();
+        Real* __restrict oVvx = vvx_.data();
+        Real* __restrict oVvy = vvy_.data();
+        Real* __restrict drho = ps.drho.data();
+        Real* __restrict ax = ps.ax.data();
+        Real* __restrict ay = ps.ay.data();
+        const std::array<Real, kPhaseCount> mu = params_.phases.mu;
+        std::array<Real, kPhaseCount> gx{}, gy{};
+        for (std::size_t a = 0; a < kPhaseCount; ++a)
+            if (static_cast<std::int32_t>(a) != kWall) { gx[a] = bodyForce[a].x; gy[a] = bodyForce[a].y; }
+#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto ph = static_cast<std::size_t>(phase[i]);
+            const Real ir = 1.0 / rho[i];
+            oIr[i] = ir;
+            oPr[i] = p[i] * ir * ir;
+            oMuIr[i] = mu[ph] * ir;
+            const bool w = phase[i] == kWall;
+            oVvx[i] = w ? wvx[i] : vx[i];
+            oVvy[i] = w ? wvy[i] : vy[i];
+            drho[i] = 0;
+            ax[i] = gx[ph];
+            ay[i] = gy[ph];
+        }
     }
     const CubicSpline2D& k = kernel_;
     const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), vvx_.data(), vvy_.data(),
@@ -361,43 +387,53 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                 const Real r0 = rep[a][b].strength > 0 ? rep[a][b].r0 : rep[b][a].r0;
                 pi.r0sq[b] = r0 * r0;
             }
-        const auto* qd = list.quads(i);
-        const auto* mk = list.quadMasks(i);
-        const std::uint32_t nq = list.quadCount(i);
+        const auto* bt = list.batches(i);
+        const std::uint32_t nb = list.batchCount(i);
         Real drho = 0, ax = 0, ay = 0;
 #if defined(__AVX512F__)
         if (!scalar) {
             switch (f) {
-                case 0: pairHalfAvx512<false, false, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
-                case kWrap: pairHalfAvx512<true, false, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
-                case kRep: pairHalfAvx512<false, true, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
-                case kWrap | kRep: pairHalfAvx512<true, true, false>(in, pi, qd, mk, nq, drho, ax, ay); break;
-                case kWalls: pairHalfAvx512<false, false, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
-                case kWrap | kWalls: pairHalfAvx512<true, false, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
-                case kRep | kWalls: pairHalfAvx512<false, true, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
-                default: pairHalfAvx512<true, true, true>(in, pi, qd, mk, nq, drho, ax, ay); break;
+                case 0: pairHalfAvx512<false, false, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWrap: pairHalfAvx512<true, false, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kRep: pairHalfAvx512<false, true, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWrap | kRep: pairHalfAvx512<true, true, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWalls: pairHalfAvx512<false, false, true>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWrap | kWalls: pairHalfAvx512<true, false, true>(in, pi, bt, nb, drho, ax, ay); break;
+                case kRep | kWalls: pairHalfAvx512<false, true, true>(in, pi, bt, nb, drho, ax, ay); break;
+                default: pairHalfAvx512<true, true, true>(in, pi, bt, nb, drho, ax, ay); break;
             }
         } else
 #endif
         {
-            if (f & kWrap) pairHalfScalar<true>(in, pi, qd, mk, nq, drho, ax, ay);
-            else pairHalfScalar<false>(in, pi, qd, mk, nq, drho, ax, ay);
+            if (f & kWrap) pairHalfScalar<true>(in, pi, bt, nb, drho, ax, ay);
+            else pairHalfScalar<false>(in, pi, bt, nb, drho, ax, ay);
         }
-        if (!pi.wall) {
-            ps.drho[i] += drho;
-            ps.ax[i] += ax;
-            ps.ay[i] += ay;
-        }
+        // i's own sums go to their own arrays (no read of what other particles just stored).
+        ownDrho_[i] = pi.wall ? 0.0 : drho;
+        ownAx_[i] = pi.wall ? 0.0 : ax;
+        ownAy_[i] = pi.wall ? 0.0 : ay;
     };
     // Blocks of strips: even ones at the same time (each writes only itself and the next
     // block), then odd ones; inside a block, particles in index order. The order every sum
     // is made in is fixed by the list alone, not by the threads.
-    const std::size_t nb = list.blockCount();
+    const std::size_t blocks = list.blockCount();
 #pragma omp parallel if (n >= kParallelMinParticles)
     for (std::size_t colour = 0; colour < 2; ++colour) {
 #pragma omp for schedule(static)
-        for (std::size_t b = colour; b < nb; b += 2)
+        for (std::size_t b = colour; b < blocks; b += 2)
             for (std::size_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) particle(i);
+    }
+    Real* __restrict drho = ps.drho.data();
+    Real* __restrict ax = ps.ax.data();
+    Real* __restrict ay = ps.ay.data();
+    const Real* __restrict od = ownDrho_.data();
+    const Real* __restrict ox = ownAx_.data();
+    const Real* __restrict oy = ownAy_.data();
+#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        drho[i] += od[i];
+        ax[i] += ox[i];
+        ay[i] += oy[i];
     }
 }
 

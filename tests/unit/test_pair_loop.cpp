@@ -84,11 +84,11 @@ TEST(HalfList, EachPairOnceWithTheLargerIndexAndOnlyInTheNextBlock) {
     for (std::size_t b = 0; b < l.blockCount(); ++b) {
         const std::uint32_t limit = l.blockBegin(std::min(b + 2, l.blockCount()));
         for (std::uint32_t i = l.blockBegin(b); i < l.blockBegin(b + 1); ++i)
-            for (std::uint32_t k = 0; k < l.quadCount(i); ++k) {
-                const auto q = l.quads(i)[k];
-                const std::uint8_t mk = l.quadMasks(i)[k];
+            for (std::uint32_t k = 0; k < l.batchCount(i); ++k) {
+                const auto bt = l.batches(i)[k];
+                EXPECT_EQ(bt.loMask & bt.hiMask, 0) << "a lane in both runs";
                 for (std::uint32_t lane = 0; lane < 8; ++lane) {
-                    if (mk >> lane & 1u) { EXPECT_LT((lane < 4 ? q.lo + lane : q.hi + lane - 4), limit); }
+                    if (bt.mask() >> lane & 1u) { EXPECT_LT(bt.index(lane), limit); }
                 }
             }
     }
