@@ -12,7 +12,8 @@ namespace rbcsph::integrate {
 
 /// v += dt a and rho += dt drho for every non-wall particle.
 void kick(ParticleSet& ps, Real dt);
-/// x += dt v for every particle, x wrapped into the periodic box.
-void drift(ParticleSet& ps, const Box& box, Real dt);
+/// kick(dtKick), then x += dtDrift v for every particle with x wrapped into the periodic box,
+/// in one pass.
+void kickDrift(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift);
 
 }  // namespace rbcsph::integrate

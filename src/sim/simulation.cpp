@@ -38,8 +38,7 @@ void Simulation::step() {
     const Real dt = params_.dt;
     {
         ScopedTimer t(timers_, tIntegrate_);
-        integrate::kick(ps_, 0.5 * dt);
-        integrate::drift(ps_, params_.box, dt);
+        integrate::kickDrift(ps_, params_.box, 0.5 * dt, dt);
     }
     time_ += dt;
     ++step_;
@@ -110,20 +109,51 @@ void Simulation::computeForces() {
 void Simulation::checkGuards() const {
     const std::size_t n = ps_.size();
     const Box& b = params_.box;
-    // First offending particle (smallest index) for a deterministic message.
-    std::size_t bad = n;
-    int kind = 0;
-#pragma omp parallel for schedule(static) reduction(min : bad) if (n >= kParallelMinParticles)
-    for (std::size_t i = 0; i < n; ++i) {
+    auto ok = [&](std::size_t i) {
         const bool finite = std::isfinite(ps_.x[i]) && std::isfinite(ps_.y[i]) && std::isfinite(ps_.vx[i]) &&
                             std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&
                             std::isfinite(ps_.ay[i]);
         const bool inside = ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi;
         const Real rho0 = params_.fluid.phases.rho0[static_cast<std::size_t>(ps_.phase[i])];
         const bool band = std::fabs(ps_.rho[i] / rho0 - 1.0) <= params_.densityBand;
-        if (!(finite && inside && band) && i < bad) bad = i;
+        return finite && inside && band;
+    };
+    // Fast pass (vectorised, no branches): is anything wrong at all? A NaN or Inf anywhere
+    // makes the sum below NaN; then the exact checks find the first offender.
+    {
+        const Real* __restrict x = ps_.x.data();
+        const Real* __restrict y = ps_.y.data();
+        const Real* __restrict vx = ps_.vx.data();
+        const Real* __restrict vy = ps_.vy.data();
+        const Real* __restrict rho = ps_.rho.data();
+        const Real* __restrict ax = ps_.ax.data();
+        const Real* __restrict ay = ps_.ay.data();
+        const std::int32_t* __restrict phase = ps_.phase.data();
+        std::array<Real, kPhaseCount> lo{}, hi{};
+        for (std::size_t a = 0; a < kPhaseCount; ++a) {
+            // Slightly inside the exact band, so that the fast pass never passes what the exact
+            // check would refuse (the exact check has the last word).
+            const Real rho0 = params_.fluid.phases.rho0[a];
+            lo[a] = rho0 * (1.0 - params_.densityBand) * (1.0 + 1e-12);
+            hi[a] = rho0 * (1.0 + params_.densityBand) * (1.0 - 1e-12);
+        }
+        Real sum = 0;
+        int outside = 0;
+#pragma omp parallel for simd schedule(static) reduction(+ : sum, outside) if (n >= kParallelMinParticles)
+        for (std::size_t i = 0; i < n; ++i) {
+            // x - x is 0 for finite x and NaN for NaN or Inf.
+            sum += (x[i] - x[i]) + (y[i] - y[i]) + (vx[i] - vx[i]) + (vy[i] - vy[i]) + (ax[i] - ax[i]) + (ay[i] - ay[i]);
+            const auto ph = static_cast<std::size_t>(phase[i]);
+            outside += !(y[i] >= b.ylo && y[i] <= b.yhi && rho[i] >= lo[ph] && rho[i] <= hi[ph]);
+        }
+        if (sum == 0 && outside == 0) return;
     }
+    // First offending particle (smallest index) for a deterministic message.
+    std::size_t bad = n;
+    for (std::size_t i = 0; i < n && bad == n; ++i)
+        if (!ok(i)) bad = i;
     if (bad == n) return;
+    int kind = 0;
     const std::size_t i = bad;
     std::ostringstream os;
     os.precision(6);

@@ -26,11 +26,17 @@ struct PairInputs {
     Real lx, invLx;
 };
 
-/// Per i: its own quantities and the repulsion it feels from (D) and exerts on (Dj) each phase.
+/// The repulsion a particle of one phase feels from (D) and exerts on (Dj) each phase, and the
+/// squared cut-off of each pair (FluidParams::repulsion, one row per phase).
+struct RepRow {
+    std::array<Real, kPhaseCount> D{}, Dj{}, r0sq{};
+};
+
+/// Per i: its own quantities and its repulsion row.
 struct PairI {
     Real x, y, vx, vy, vvx, vvy, m, pr, ir, mu;
     bool wall;
-    std::array<Real, kPhaseCount> D, Dj, r0sq;
+    const RepRow* rep;
 };
 
 constexpr auto kWall = static_cast<std::int32_t>(Phase::Wall);
@@ -62,11 +68,11 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
             const Real ty = V * (pi.vvy - in.vvy[j]) - P * dy;
             Real gi = 0, gj = 0;
             const auto b = static_cast<std::size_t>(in.phase[j]);
-            if (r2 < pi.r0sq[b]) {
-                const Real s2 = pi.r0sq[b] / r2, s4 = s2 * s2;
+            if (r2 < pi.rep->r0sq[b]) {
+                const Real s2 = pi.rep->r0sq[b] / r2, s4 = s2 * s2;
                 const Real g = (s4 * s4 * s4 - s4) / r2;
-                gi = pi.D[b] * g;
-                gj = pi.Dj[b] * g;
+                gi = pi.rep->D[b] * g;
+                gj = pi.rep->Dj[b] * g;
             }
             const Real mj = in.m[j];
             sr += mj * C;
@@ -104,9 +110,10 @@ template <bool Wrap, bool Rep, bool Walls>
                   lx = _mm512_set1_pd(in.lx), invLx = _mm512_set1_pd(in.invLx), zero = _mm512_setzero_pd();
     __m512d tabD = zero, tabDj = zero, tabR = zero;
     if constexpr (Rep) {
-        tabD = _mm512_setr_pd(pi.D[0], pi.D[1], pi.D[2], pi.D[3], 0, 0, 0, 0);
-        tabDj = _mm512_setr_pd(pi.Dj[0], pi.Dj[1], pi.Dj[2], pi.Dj[3], 0, 0, 0, 0);
-        tabR = _mm512_setr_pd(pi.r0sq[0], pi.r0sq[1], pi.r0sq[2], pi.r0sq[3], 0, 0, 0, 0);
+        const RepRow& rr = *pi.rep;
+        tabD = _mm512_setr_pd(rr.D[0], rr.D[1], rr.D[2], rr.D[3], 0, 0, 0, 0);
+        tabDj = _mm512_setr_pd(rr.Dj[0], rr.Dj[1], rr.Dj[2], rr.Dj[3], 0, 0, 0, 0);
+        tabR = _mm512_setr_pd(rr.r0sq[0], rr.r0sq[1], rr.r0sq[2], rr.r0sq[3], 0, 0, 0, 0);
     }
     const __m512i wallPhase = _mm512_set1_epi64(kWall);
     __m512d sr = zero, sx = zero, sy = zero;
@@ -226,10 +233,14 @@ FluidForces::FluidForces(FluidParams params) : params_(params), kernel_(params.h
 void FluidForces::computePressure(ParticleSet& ps) const {
     const std::size_t n = ps.size();
     const Eos eos = params_.eos;
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+    const std::array<Real, kPhaseCount> rho0 = params_.phases.rho0;
+    const Real* __restrict rho = ps.rho.data();
+    const std::int32_t* __restrict phase = ps.phase.data();
+    Real* __restrict p = ps.p.data();
+#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
-        const auto ph = static_cast<std::size_t>(ps.phase[i]);
-        if (ph != static_cast<std::size_t>(Phase::Wall)) ps.p[i] = eos.pressure(ps.rho[i], params_.phases.rho0[ph]);
+        const Real pi = eos.pressure(rho[i], rho0[static_cast<std::size_t>(phase[i])]);
+        p[i] = phase[i] == kWall ? p[i] : pi;
     }
 }
 
@@ -375,18 +386,19 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                         1.0 / list.box().lx()};
     const auto& rep = params_.repulsion;
     const bool scalar = scalarPairLoop_;
+    std::array<RepRow, kPhaseCount> repRows;
+    for (std::size_t a = 0; a < kPhaseCount; ++a)
+        for (std::size_t b = 0; b < kPhaseCount; ++b) {
+            repRows[a].D[b] = rep[a][b].strength;
+            repRows[a].Dj[b] = rep[b][a].strength;
+            const Real r0 = rep[a][b].strength > 0 ? rep[a][b].r0 : rep[b][a].r0;
+            repRows[a].r0sq[b] = r0 * r0;
+        }
     auto particle = [&](std::size_t i) {
         const auto a = static_cast<std::size_t>(ps.phase[i]);
-        PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], vvx_[i], vvy_[i], ps.mass[i], pOverRho2_[i], invRho_[i],
-                 params_.phases.mu[a], ps.phase[i] == kWall, {}, {}, {}};
+        const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], vvx_[i], vvy_[i], ps.mass[i], pOverRho2_[i], invRho_[i],
+                       params_.phases.mu[a], ps.phase[i] == kWall, &repRows[a]};
         const std::uint8_t f = pairFlags_[i];
-        if (f & kRep)
-            for (std::size_t b = 0; b < kPhaseCount; ++b) {
-                pi.D[b] = rep[a][b].strength;
-                pi.Dj[b] = rep[b][a].strength;
-                const Real r0 = rep[a][b].strength > 0 ? rep[a][b].r0 : rep[b][a].r0;
-                pi.r0sq[b] = r0 * r0;
-            }
         const auto* bt = list.batches(i);
         const std::uint32_t nb = list.batchCount(i);
         Real drho = 0, ax = 0, ay = 0;
