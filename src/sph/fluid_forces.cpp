@@ -95,9 +95,10 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
 /// 1/sqrt and 1/(r^2 + eta^2) by the 14-bit hardware estimates and two Newton steps (relative
 /// error ~1e-16, i.e. round-off). Rep: some pair of i has repulsion wired; Walls: i is a wall
 /// or has wall candidates (wall-wall pairs skipped, walls' own rates left alone, their
-/// extrapolated velocity in the viscous term).
-template <bool Wrap, bool Rep, bool Walls>
-[[gnu::noinline]] void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Batch* bt, std::uint32_t nb,
+/// extrapolated velocity in the viscous term); Uniform: every candidate has i's mass and
+/// viscosity (m_j = m_i: i's and j's shares are the same products).
+template <bool Wrap, bool Rep, bool Walls, bool Uniform>
+void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Batch* bt, std::uint32_t nb,
                     Real& drho, Real& ax, Real& ay) {
     const __m512d one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0), half = _mm512_set1_pd(0.5),
                   threeHalves = _mm512_set1_pd(1.5);
@@ -106,8 +107,10 @@ template <bool Wrap, bool Rep, bool Walls>
                   pri = _mm512_set1_pd(pi.pr), iri = _mm512_set1_pd(pi.ir), mui = _mm512_set1_pd(pi.mu),
                   mi = _mm512_set1_pd(pi.m);
     const __m512d rc2 = _mm512_set1_pd(in.rc2), eta2 = _mm512_set1_pd(in.eta2), invH = _mm512_set1_pd(in.invH),
-                  fInA = _mm512_set1_pd(in.fInA), fInB = _mm512_set1_pd(in.fInB), fOut = _mm512_set1_pd(in.fOut),
-                  lx = _mm512_set1_pd(in.lx), invLx = _mm512_set1_pd(in.invLx), zero = _mm512_setzero_pd();
+                  fInA = _mm512_set1_pd(in.fInA), fOut = _mm512_set1_pd(in.fOut),
+                  lx = _mm512_set1_pd(in.lx), invLx = _mm512_set1_pd(in.invLx), zero = _mm512_setzero_pd(),
+                  fInBr = _mm512_set1_pd(in.fInB * in.invH), hh = _mm512_set1_pd(1.0 / in.invH),
+                  twoMuIri = _mm512_set1_pd(2.0 * pi.mu * pi.ir);
     __m512d tabD = zero, tabDj = zero, tabR = zero;
     if constexpr (Rep) {
         const RepRow& rr = *pi.rep;
@@ -147,17 +150,19 @@ template <bool Wrap, bool Rep, bool Walls>
             if (pi.wall) near = store;
             if (near == 0) continue;
         }
-        const __m512d r2 = _mm512_mask_blend_pd(near, one, r2raw);
+        // Lanes off `near` compute garbage (even 1/0) that no sum or store ever takes.
+        const __m512d r2 = r2raw;
         // 1/r: estimate, two Newton steps y <- y (3/2 - r2/2 y^2).
         __m512d ir = _mm512_rsqrt14_pd(r2);
         const __m512d hr2 = _mm512_mul_pd(half, r2);
         ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
         ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
-        const __m512d q = _mm512_mul_pd(_mm512_mul_pd(r2, ir), invH);
-        const __m512d t = _mm512_sub_pd(two, q);
-        const __m512d F = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, one, _CMP_LT_OQ),
-                                               _mm512_mul_pd(_mm512_mul_pd(fOut, _mm512_mul_pd(t, t)), ir),
-                                               _mm512_fmadd_pd(fInB, q, fInA));
+        // F = fInA + fInB r/h for r < h, fOut (2 - r/h)^2 / r beyond.
+        const __m512d r = _mm512_mul_pd(r2, ir);
+        const __m512d t = _mm512_fnmadd_pd(r, invH, two);
+        const __m512d F = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(r, hh, _CMP_LT_OQ),
+                                               _mm512_mul_pd(_mm512_mul_pd(fOut, ir), _mm512_mul_pd(t, t)),
+                                               _mm512_fmadd_pd(fInBr, r, fInA));
         const __m512d dvx = _mm512_sub_pd(vxi, ld(in.vx));
         const __m512d dvy = _mm512_sub_pd(vyi, ld(in.vy));
         const __m512d C = _mm512_mul_pd(F, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)));
@@ -167,8 +172,13 @@ template <bool Wrap, bool Rep, bool Walls>
         __m512d z = _mm512_rcp14_pd(d);
         z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
         z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
-        const __m512d V = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
-                                        _mm512_fmadd_pd(mui, ld(in.ir), ld(in.muIr)));
+        // V = F r^2/(r^2 + eta^2) (mu_i + mu_j)/(rho_i rho_j); Uniform: 2 mu_i/rho_i x 1/rho_j.
+        __m512d V;
+        if constexpr (Uniform)
+            V = _mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, _mm512_mul_pd(twoMuIri, ld(in.ir))));
+        else
+            V = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
+                              _mm512_fmadd_pd(mui, ld(in.ir), ld(in.muIr)));
         __m512d wdvx = dvx, wdvy = dvy;
         if constexpr (Walls) {
             wdvx = _mm512_sub_pd(vvxi, ld(in.vvx));
@@ -176,9 +186,9 @@ template <bool Wrap, bool Rep, bool Walls>
         }
         const __m512d tx = _mm512_fnmadd_pd(P, dx, _mm512_mul_pd(V, wdvx));
         const __m512d ty = _mm512_fnmadd_pd(P, dy, _mm512_mul_pd(V, wdvy));
-        const __m512d mj = ld(in.m);
+        const __m512d mj = Uniform ? mi : ld(in.m);
         __m512d six = _mm512_mul_pd(mj, tx), siy = _mm512_mul_pd(mj, ty);
-        __m512d sjx = _mm512_mul_pd(mi, tx), sjy = _mm512_mul_pd(mi, ty);
+        __m512d sjx = Uniform ? six : _mm512_mul_pd(mi, tx), sjy = Uniform ? siy : _mm512_mul_pd(mi, ty);
         if constexpr (Rep) {
             const __m512d r0sq = _mm512_permutexvar_pd(ph, tabR);
             const __mmask8 close = _mm512_mask_cmp_pd_mask(near, r2, r0sq, _CMP_LT_OQ);
@@ -195,7 +205,8 @@ template <bool Wrap, bool Rep, bool Walls>
                 sjy = _mm512_mask3_fmadd_pd(gj, dy, sjy, close);
             }
         }
-        sr = _mm512_mask3_fmadd_pd(mj, C, sr, near);
+        const __m512d mC = _mm512_mul_pd(mi, C);  // j's share; i's too when Uniform
+        sr = Uniform ? _mm512_mask_add_pd(sr, near, sr, mC) : _mm512_mask3_fmadd_pd(mj, C, sr, near);
         sx = _mm512_mask_add_pd(sx, near, sx, six);
         sy = _mm512_mask_add_pd(sy, near, sy, siy);
         // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
@@ -210,7 +221,7 @@ template <bool Wrap, bool Rep, bool Walls>
             _mm512_mask_storeu_pd(p + lo, slo, v);
             _mm512_mask_storeu_pd(hiPtr(p), shi, v);
         };
-        addTo(in.drho, _mm512_mul_pd(mi, C));
+        addTo(in.drho, mC);
         subFrom(in.ax, sjx);
         subFrom(in.ay, sjy);
     }
@@ -316,6 +327,7 @@ void FluidForces::refreshPairFlags(const ParticleSet& ps, const neighbor::StripL
         const auto a = static_cast<std::size_t>(ps.phase[i]);
         std::uint8_t f = list.nearEdge(i) ? kWrap : 0;
         if (ps.phase[i] == kWall) f |= kWalls;
+        bool uniform = true;
         const auto* bt = list.batches(i);
         for (std::uint32_t k = 0; k < list.batchCount(i); ++k)
             for (std::uint32_t lane = 0; lane < 8; ++lane) {
@@ -324,7 +336,9 @@ void FluidForces::refreshPairFlags(const ParticleSet& ps, const neighbor::StripL
                 const auto b = static_cast<std::size_t>(ps.phase[j]);
                 if (ps.phase[j] == kWall) f |= kWalls;
                 if (rep[a][b].strength > 0 || rep[b][a].strength > 0) f |= kRep;
+                uniform = uniform && ps.mass[j] == ps.mass[i] && params_.phases.mu[b] == params_.phases.mu[a];
             }
+        if (uniform && !(f & (kRep | kWalls))) f |= kUniform;
         pairFlags_[i] = f;
     }
     flagsGeneration_ = list.generation();
@@ -405,14 +419,16 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
 #if defined(__AVX512F__)
         if (!scalar) {
             switch (f) {
-                case 0: pairHalfAvx512<false, false, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWrap: pairHalfAvx512<true, false, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kRep: pairHalfAvx512<false, true, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWrap | kRep: pairHalfAvx512<true, true, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWalls: pairHalfAvx512<false, false, true>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWrap | kWalls: pairHalfAvx512<true, false, true>(in, pi, bt, nb, drho, ax, ay); break;
-                case kRep | kWalls: pairHalfAvx512<false, true, true>(in, pi, bt, nb, drho, ax, ay); break;
-                default: pairHalfAvx512<true, true, true>(in, pi, bt, nb, drho, ax, ay); break;
+                case 0: pairHalfAvx512<false, false, false, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWrap: pairHalfAvx512<true, false, false, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kUniform: pairHalfAvx512<false, false, false, true>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWrap | kUniform: pairHalfAvx512<true, false, false, true>(in, pi, bt, nb, drho, ax, ay); break;
+                case kRep: pairHalfAvx512<false, true, false, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWrap | kRep: pairHalfAvx512<true, true, false, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWalls: pairHalfAvx512<false, false, true, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kWrap | kWalls: pairHalfAvx512<true, false, true, false>(in, pi, bt, nb, drho, ax, ay); break;
+                case kRep | kWalls: pairHalfAvx512<false, true, true, false>(in, pi, bt, nb, drho, ax, ay); break;
+                default: pairHalfAvx512<true, true, true, false>(in, pi, bt, nb, drho, ax, ay); break;
             }
         } else
 #endif

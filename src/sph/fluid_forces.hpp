@@ -89,7 +89,7 @@ private:
     // Per particle: the sums of its own half-list pairs, added to the rates at the end.
     std::vector<Real> ownDrho_, ownAx_, ownAy_;
     // Per particle, per list build: which variant of the pair loop its candidates need.
-    static constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4;
+    static constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4, kUniform = 8;
     std::vector<std::uint8_t> pairFlags_;
     std::uint64_t flagsGeneration_ = ~std::uint64_t{0};
     bool scalarPairLoop_ = false;
