@@ -5,7 +5,8 @@ namespace rbcsph::integrate {
 namespace {
 /// The loop of kick (dtKick) then drift (dtDrift; 0: none), on raw pointers so that it
 /// vectorises. Walls have zero rates (FluidForces), but are skipped explicitly anyway.
-void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, bool withDrift) {
+template <bool Drift>
+void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift) {
     const std::size_t n = ps.size();
     const auto wall = static_cast<std::int32_t>(Phase::Wall);
     Real* __restrict x = ps.x.data();
@@ -17,7 +18,7 @@ void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, b
     const Real* __restrict ay = ps.ay.data();
     const Real* __restrict drho = ps.drho.data();
     const std::int32_t* __restrict phase = ps.phase.data();
-    const Real xlo = box.xlo, xhi = box.xhi;
+    const Real xlo = box.xlo, xhi = box.xhi, lx = box.lx();
 #pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const Real k = phase[i] == wall ? 0.0 : dtKick;
@@ -25,19 +26,24 @@ void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, b
         vx[i] = u;
         vy[i] = w;
         rho[i] += k * drho[i];
-        if (withDrift) {
+        if constexpr (Drift) {
             const Real xn = x[i] + dtDrift * u;
-            x[i] = xn >= xlo && xn < xhi ? xn : box.wrapX(xn);
+            // Into [xlo, xhi) as Box::wrapX does, for a move shorter than the box (a particle
+            // crossing the box in one step has long been stopped by the time-step guard);
+            // written without floor so that the loop vectorises.
+            Real wr = xn < xlo ? xn + lx : (xn >= xhi ? xn - lx : xn);
+            wr = wr >= xhi ? wr - lx : wr;
+            x[i] = wr < xlo ? xlo : wr;
             y[i] += dtDrift * w;
         }
     }
 }
 }  // namespace
 
-void kick(ParticleSet& ps, Real dt) { kickDriftLoop(ps, Box{}, dt, 0.0, false); }
+void kick(ParticleSet& ps, Real dt) { kickDriftLoop<false>(ps, Box{}, dt, 0.0); }
 
 void kickDrift(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift) {
-    kickDriftLoop(ps, box, dtKick, dtDrift, true);
+    kickDriftLoop<true>(ps, box, dtKick, dtDrift);
 }
 
 }  // namespace rbcsph::integrate

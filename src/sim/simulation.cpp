@@ -113,7 +113,7 @@ void Simulation::checkGuards() const {
         const bool finite = std::isfinite(ps_.x[i]) && std::isfinite(ps_.y[i]) && std::isfinite(ps_.vx[i]) &&
                             std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&
                             std::isfinite(ps_.ay[i]);
-        const bool inside = ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi;
+        const bool inside = ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi && ps_.x[i] >= b.xlo && ps_.x[i] < b.xhi;
         const Real rho0 = params_.fluid.phases.rho0[static_cast<std::size_t>(ps_.phase[i])];
         const bool band = std::fabs(ps_.rho[i] / rho0 - 1.0) <= params_.densityBand;
         return finite && inside && band;
@@ -144,7 +144,8 @@ void Simulation::checkGuards() const {
             // x - x is 0 for finite x and NaN for NaN or Inf.
             sum += (x[i] - x[i]) + (y[i] - y[i]) + (vx[i] - vx[i]) + (vy[i] - vy[i]) + (ax[i] - ax[i]) + (ay[i] - ay[i]);
             const auto ph = static_cast<std::size_t>(phase[i]);
-            outside += !(y[i] >= b.ylo && y[i] <= b.yhi && rho[i] >= lo[ph] && rho[i] <= hi[ph]);
+            outside += !(y[i] >= b.ylo && y[i] <= b.yhi && x[i] >= b.xlo && x[i] < b.xhi && rho[i] >= lo[ph] &&
+                         rho[i] <= hi[ph]);
         }
         if (sum == 0 && outside == 0) return;
     }
@@ -161,10 +162,10 @@ void Simulation::checkGuards() const {
                         std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&
                         std::isfinite(ps_.ay[i]);
     if (!finite) kind = 1;
-    else if (!(ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi)) kind = 2;
+    else if (!(ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi && ps_.x[i] >= b.xlo && ps_.x[i] < b.xhi)) kind = 2;
     else kind = 3;
     const char* what = kind == 1 ? "non-finite value (NaN or Inf)"
-                     : kind == 2 ? "particle left the domain along y"
+                     : kind == 2 ? "particle left the domain (moved more than the box in a step, or out along y)"
                                  : "density outside its band";
     os << "guard '" << what << "' at step " << step_ << ", t = " << time_ << " s: particle id " << ps_.id[i]
        << " (" << phaseName(ps_.phaseOf(i)) << ") at (" << ps_.x[i] << ", " << ps_.y[i] << ") m, v = ("

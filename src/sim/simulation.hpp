@@ -71,7 +71,8 @@ public:
     void setClock(Real time, long long step) { time_ = time; step_ = step; }
 
     /// Throw InstabilityError naming the check, step, time and particle id if the state is
-    /// unphysical: NaN/Inf, a particle outside the box along y, density outside its band.
+    /// unphysical: NaN/Inf, a particle outside the box (along y, or along x after a jump
+    /// longer than the box), density outside its band.
     void checkGuards() const;
 
 private:

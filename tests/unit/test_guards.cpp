@@ -61,12 +61,20 @@ TEST(Guards, NaNOrInfInAnyFieldTrips) {
     }
 }
 
-TEST(Guards, LeavingTheDomainAlongYTrips) {
-    auto s = smallChannel();
-    const std::size_t i = middle(s);
-    s.particles().y[i] = s.params().box.yhi + 1e-9;
-    const std::string msg = guardMessage(s);
-    EXPECT_NE(msg.find("left the domain"), std::string::npos) << msg;
+TEST(Guards, LeavingTheDomainTrips) {
+    {
+        auto s = smallChannel();
+        s.particles().y[middle(s)] = s.params().box.yhi + 1e-9;
+        const std::string msg = guardMessage(s);
+        EXPECT_NE(msg.find("left the domain"), std::string::npos) << msg;
+    }
+    {
+        // A jump longer than the box along x: the drift's wrap (one box length) cannot place it.
+        auto s = smallChannel();
+        s.particles().x[middle(s)] = s.params().box.xhi + 2 * s.params().box.lx();
+        const std::string msg = guardMessage(s);
+        EXPECT_NE(msg.find("left the domain"), std::string::npos) << msg;
+    }
 }
 
 TEST(Guards, DensityOutsideItsBandTripsAndTheEdgeOfTheBandPasses) {
