@@ -38,15 +38,23 @@ if(RBCSPH_SANITIZE)
   target_link_options(rbcsph_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Build information baked into run.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE RBCSPH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT RBCSPH_GIT_COMMIT)
-  set(RBCSPH_GIT_COMMIT "unknown")
-endif()
+# Build information baked into run.json: refreshed at every build (cmake/build_info.cmake).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(RBCSPH_BUILD_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
-configure_file(src/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/core/build_info.hpp @ONLY)
+if(RBCSPH_NATIVE AND NOT RBCSPH_SANITIZE)
+  string(APPEND RBCSPH_BUILD_FLAGS " -march=native")
+endif()
+if(RBCSPH_SANITIZE)
+  string(APPEND RBCSPH_BUILD_FLAGS " -fsanitize=address,undefined")
+endif()
+string(STRIP "${RBCSPH_BUILD_FLAGS}" RBCSPH_BUILD_FLAGS)
+add_custom_target(rbcsph_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/core/build_info.hpp
+    -DPROJECT_VERSION=${PROJECT_VERSION} "-DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}"
+    "-DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION}" "-DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}"
+    "-DRBCSPH_BUILD_FLAGS=${RBCSPH_BUILD_FLAGS}" -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/core/build_info.hpp
+  COMMENT "Build information (commit, flags)")
 
 # rbcsph_module(NAME DEPS ...): library rbcsph_NAME from src/NAME/*.cpp (header-only if none).
 function(rbcsph_module name)
@@ -67,6 +75,9 @@ add_subdirectory(src)
 file(GLOB RBCSPH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(rbcsph ${RBCSPH_APP_SOURCES})
 target_link_libraries(rbcsph PRIVATE rbcsph_scenario rbcsph_io rbcsph_analysis CLI11::CLI11 rbcsph_warnings)
+# The two users of generated/core/build_info.hpp.
+add_dependencies(rbcsph rbcsph_build_info)
+add_dependencies(rbcsph_io rbcsph_build_info)
 target_compile_definitions(rbcsph PRIVATE RBCSPH_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 
 if(RBCSPH_BUILD_TESTS)
