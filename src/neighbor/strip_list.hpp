@@ -79,6 +79,8 @@ public:
     };
     std::uint32_t batchCount(std::size_t i) const noexcept { return batchStart_[i + 1] - batchStart_[i]; }
     const Batch* batches(std::size_t i) const noexcept { return batches_.data() + batchStart_[i]; }
+    /// Index of particle i's first batch (i = size(): the total), for sharing out work.
+    std::uint32_t batchIndex(std::size_t i) const noexcept { return batchStart_[i]; }
     /// Total batches, and the lanes they use, over all particles (for the benchmarks).
     std::size_t batchTotal() const noexcept { return batches_.size(); }
     std::size_t batchLanesUsed() const;

@@ -4,6 +4,10 @@
 
 #include "core/error.hpp"
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
 #if defined(__AVX512F__)
 #include <immintrin.h>
 // GCC 12 warns inside its own AVX-512 headers (_mm512_undefined_pd; GCC bug 105593).
@@ -445,11 +449,32 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     // block), then odd ones; inside a block, particles in index order. The order every sum
     // is made in is fixed by the list alone, not by the threads.
     const std::size_t blocks = list.blockCount();
+    // Each thread takes a contiguous share of a colour's blocks of about equal work (batches),
+    // not of equal count: wall blocks have little. Which thread runs a block does not change
+    // any sum.
+    std::vector<std::size_t> work(blocks);
+    for (std::size_t b = 0; b < blocks; ++b)
+        work[b] = list.batchIndex(list.blockBegin(b + 1)) - list.batchIndex(list.blockBegin(b)) + 1;
 #pragma omp parallel if (n >= kParallelMinParticles)
-    for (std::size_t colour = 0; colour < 2; ++colour) {
-#pragma omp for schedule(static)
-        for (std::size_t b = colour; b < blocks; b += 2)
-            for (std::size_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) particle(i);
+    {
+        std::size_t t = 0, nt = 1;
+#if defined(_OPENMP)
+        t = static_cast<std::size_t>(omp_get_thread_num());
+        nt = static_cast<std::size_t>(omp_get_num_threads());
+#endif
+        for (std::size_t colour = 0; colour < 2; ++colour) {
+            std::size_t total = 0;
+            for (std::size_t b = colour; b < blocks; b += 2) total += work[b];
+            std::size_t before = 0;
+            for (std::size_t b = colour; b < blocks; b += 2) {
+                // The block goes to the thread whose share holds the middle of its work.
+                const std::size_t owner = (2 * before + work[b]) * nt / (2 * total);
+                before += work[b];
+                if (owner != t) continue;
+                for (std::size_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) particle(i);
+            }
+#pragma omp barrier
+        }
     }
     Real* __restrict drho = ps.drho.data();
     Real* __restrict ax = ps.ax.data();
