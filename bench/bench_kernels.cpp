@@ -18,6 +18,7 @@ struct Prepared {
     sph::FluidForces fluid;
     neighbor::StripList list;
     neighbor::CellList cells;
+    boundary::WallsAdami2012 walls;
     Real cutoff, skin;
     explicit Prepared(long n)
         : b(bench::lammpsPoiseuille(bench::lammpsSize(n).first, bench::lammpsSize(n).second)),
@@ -27,7 +28,7 @@ struct Prepared {
         list.build(b.params.box, cutoff, skin, ps.x, ps.y);
         cells.build(b.params.box, cutoff, ps.x, ps.y);
         fluid.computePressure(ps);
-        boundary::updateWallsAdami2012(ps, list, fluid, b.params.bodyForce);
+        walls.update(ps, list, fluid, b.params.bodyForce);
     }
 };
 
@@ -81,7 +82,7 @@ void BM_PressureAndWalls(benchmark::State& st) {
     Prepared p(st.range(0));
     for (auto _ : st) {
         p.fluid.computePressure(p.b.particles);
-        boundary::updateWallsAdami2012(p.b.particles, p.list, p.fluid, p.b.params.bodyForce);
+        p.walls.update(p.b.particles, p.list, p.fluid, p.b.params.bodyForce);
     }
     st.SetItemsProcessed(st.iterations() * static_cast<long>(p.b.particles.size()));
 }

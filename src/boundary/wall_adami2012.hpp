@@ -8,9 +8,12 @@
 /// g_f is the body-force acceleration acting on f; walls move at constant prescribed velocity
 /// (a_w = 0). A wall particle with no fluid in reach keeps p = p_b, rho = rho0, v~ = v_w.
 #include <array>
+#include <cstdint>
+#include <vector>
 
 #include "core/particles.hpp"
 #include "neighbor/cell_list.hpp"
+#include "neighbor/strip_list.hpp"
 #include "sph/fluid_forces.hpp"
 
 namespace rbcsph::boundary {
@@ -18,8 +21,26 @@ namespace rbcsph::boundary {
 /// Update p, rho, wvx, wvy of every wall particle. Fluid pressures must be current.
 void updateWallsAdami2012(ParticleSet& ps, const neighbor::CellList& cells, const sph::FluidForces& fluid,
                           const std::array<Vec2, kPhaseCount>& bodyForce);
-/// The same over a StripList valid for the current positions.
-void updateWallsAdami2012(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
-                          const std::array<Vec2, kPhaseCount>& bodyForce);
+
+/// The same over a StripList valid for the current positions (the Simulation's path). Once per
+/// list build it finds the walls with fluid candidates and packs those candidates into batches
+/// (runs of fluid indices); the other walls get the no-fluid state. Vectorised with AVX-512.
+class WallsAdami2012 {
+public:
+    void update(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                const std::array<Vec2, kPhaseCount>& bodyForce);
+    /// Run the scalar loop even where the build has the vector one (tests).
+    void useScalarLoop(bool on) noexcept { scalar_ = on; }
+
+private:
+    void refresh(const ParticleSet& ps, const neighbor::StripList& list);
+
+    std::uint64_t generation_ = ~std::uint64_t{0};
+    std::size_t size_ = 0;
+    std::vector<std::uint32_t> reached_, alone_;  ///< walls with / without fluid candidates
+    std::vector<std::uint32_t> batchStart_;       ///< per reached wall (+ end)
+    std::vector<neighbor::StripList::Batch> batches_;
+    bool scalar_ = false;
+};
 
 }  // namespace rbcsph::boundary

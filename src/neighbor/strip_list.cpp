@@ -109,32 +109,14 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
     // The half list: the ranges clipped to j > i, packed in order into batches of 8 lanes of
     // at most two runs each (a run that does not fit goes on in the next batch).
     auto pack = [&](std::size_t i, auto&& emit) {
-        const Range* r = ranges(i);
-        Batch cur;
-        std::uint32_t used = 0;
-        for (std::uint32_t k = 0; k < count_[i]; ++k)
-            for (std::uint32_t j = std::max(r[k].begin, static_cast<std::uint32_t>(i) + 1); j < r[k].end;) {
-                const std::uint32_t take = std::min(r[k].end - j, 8 - used);
-                const auto bits = static_cast<std::uint8_t>(((1u << take) - 1u) << used);
-                if (cur.loMask == 0) {
-                    cur.lo = j;  // the first run starts at lane 0
-                    cur.loMask = bits;
-                } else {
-                    cur.hiBase = static_cast<std::int32_t>(j) - static_cast<std::int32_t>(used);
-                    cur.hiMask = bits;
-                }
-                used += take;
-                j += take;
-                if (used == 8 || cur.hiMask != 0) {
-                    emit(cur);
-                    cur = Batch{};
-                    used = 0;
-                }
-            }
-        if (used > 0) {
-            cur.hiBase = static_cast<std::int32_t>(cur.lo);
-            emit(cur);
+        std::array<Range, kMaxRanges> clipped;
+        std::size_t c = 0;
+        for (std::uint32_t k = 0; k < count_[i]; ++k) {
+            const Range r = ranges(i)[k];
+            const std::uint32_t b = std::max(r.begin, static_cast<std::uint32_t>(i) + 1);
+            if (b < r.end) clipped[c++] = Range{b, r.end};
         }
+        packRuns(clipped.data(), c, emit);
     };
     batchStart_.assign(n + 1, 0);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)

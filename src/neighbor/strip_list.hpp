@@ -21,6 +21,7 @@
 /// candidates of strips s..s+3, so `blocks` of 4 strips (contiguous index ranges) touch only
 /// themselves and the next block: the even blocks can be processed at the same time, then the
 /// odd ones, and every particle's sums come in the same order whatever the thread count.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -77,6 +78,36 @@ public:
             return (loMask >> lane & 1u) ? lo + lane : static_cast<std::uint32_t>(hiBase + static_cast<std::int32_t>(lane));
         }
     };
+    /// Pack runs of consecutive indices, in order, into batches of 8 lanes of at most two runs
+    /// each (a run that does not fit goes on in the next batch); emit(const Batch&) for each.
+    template <class Emit>
+    static void packRuns(const Range* runs, std::size_t count, Emit&& emit) {
+        Batch cur;
+        std::uint32_t used = 0;
+        for (std::size_t k = 0; k < count; ++k)
+            for (std::uint32_t j = runs[k].begin; j < runs[k].end;) {
+                const std::uint32_t take = std::min(runs[k].end - j, 8 - used);
+                const auto bits = static_cast<std::uint8_t>(((1u << take) - 1u) << used);
+                if (cur.loMask == 0) {
+                    cur.lo = j;  // the first run starts at lane 0
+                    cur.loMask = bits;
+                } else {
+                    cur.hiBase = static_cast<std::int32_t>(j) - static_cast<std::int32_t>(used);
+                    cur.hiMask = bits;
+                }
+                used += take;
+                j += take;
+                if (used == 8 || cur.hiMask != 0) {
+                    emit(cur);
+                    cur = Batch{};
+                    used = 0;
+                }
+            }
+        if (used > 0) {
+            cur.hiBase = static_cast<std::int32_t>(cur.lo);
+            emit(cur);
+        }
+    }
     std::uint32_t batchCount(std::size_t i) const noexcept { return batchStart_[i + 1] - batchStart_[i]; }
     const Batch* batches(std::size_t i) const noexcept { return batches_.data() + batchStart_[i]; }
     /// Index of particle i's first batch (i = size(): the total), for sharing out work.

@@ -93,7 +93,7 @@ void Simulation::computeForces() {
     }
     {
         ScopedTimer t(timers_, tWalls_);
-        boundary::updateWallsAdami2012(ps_, list_, fluid_, params_.bodyForce);
+        walls_.update(ps_, list_, fluid_, params_.bodyForce);
     }
     {
         ScopedTimer t(timers_, tFluid_);

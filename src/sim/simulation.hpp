@@ -11,6 +11,7 @@
 #include "core/box.hpp"
 #include "core/force_term.hpp"
 #include "core/particles.hpp"
+#include "boundary/wall_adami2012.hpp"
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
@@ -85,6 +86,7 @@ private:
     mutable neighbor::CellList cells_;
     mutable long long cellsStep_ = -1;
     sph::FluidForces fluid_;
+    boundary::WallsAdami2012 walls_;  ///< caches per list build, rebuilt from the list alone
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
     Timers timers_;

@@ -403,7 +403,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                         2.25 * k.sigma * k.invH * k.invH, -0.75 * k.sigma * k.invH, list.box().lx(),
                         1.0 / list.box().lx()};
     const auto& rep = params_.repulsion;
-    const bool scalar = scalarPairLoop_;
+    [[maybe_unused]] const bool scalar = scalarPairLoop_;
     std::array<RepRow, kPhaseCount> repRows;
     for (std::size_t a = 0; a < kPhaseCount; ++a)
         for (std::size_t b = 0; b < kPhaseCount; ++b) {

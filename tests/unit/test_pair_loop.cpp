@@ -1,4 +1,5 @@
-// The half list (Newton's third law) and the pair loop over it. The half list holds each pair
+// The half list (Newton's third law) and the pair loop over it, and the wall update over the
+// StripList (Adami 2012, only the walls with fluid in reach) against its cell-list reference. The half list holds each pair
 // of the full list exactly once, with j > i, and a particle of block b only meets blocks b and
 // b + 1 (what makes the two-colour parallel loop race-free). The rates over it, vector and
 // scalar kernels, equal the cell-list loop (each i gathering its own neighbours: the plain
@@ -133,4 +134,41 @@ TEST(HalfList, RatesEqualTheGatherOverTheCellList) {
                     << (scalar ? "scalar" : "vector") << " loop, particle " << i << " phase " << ref.phase[i];
         }
     }
+}
+
+TEST(HalfList, WallStateEqualsTheGatherOverTheCellList) {
+    Messy m;
+    sph::FluidForces ff(m.fp);
+    const Real rc = ff.kernel().support(), skin = 0.05 * rc;
+    neighbor::StripList l;
+    m.ps.permute(l.sortOrder(m.box, rc, skin, m.ps.x, m.ps.y));
+    l.build(m.box, rc, skin, m.ps.x, m.ps.y);
+    neighbor::CellList cells;
+    cells.build(m.box, rc, m.ps.x, m.ps.y);
+    ff.computePressure(m.ps);
+    // A body force on the plasma only, so that the per-phase term of the wall pressure counts.
+    std::array<Vec2, kPhaseCount> g{};
+    g[static_cast<std::size_t>(Phase::Plasma)] = {3e4, -1e4};
+    ParticleSet ref = m.ps;
+    boundary::updateWallsAdami2012(ref, cells, ff, g);
+    std::size_t reached = 0, alone = 0;
+    for (bool scalar : {false, true}) {
+        ParticleSet got = m.ps;
+        boundary::WallsAdami2012 walls;
+        walls.useScalarLoop(scalar);
+        walls.update(got, l, ff, g);
+        // Same terms in another order: round-off, ~1e-16 of the largest (see the rates test).
+        for (auto f : {&ParticleSet::p, &ParticleSet::rho, &ParticleSet::wvx, &ParticleSet::wvy}) {
+            const Real scale = maxAbs(ref.*f);
+            ASSERT_GT(scale, 0.0);
+            for (std::size_t i = 0; i < ref.size(); ++i)
+                ASSERT_NEAR((got.*f)[i], (ref.*f)[i], 1e-12 * scale) << (scalar ? "scalar" : "vector") << ", particle " << i;
+        }
+        if (!scalar)
+            for (std::size_t i = 0; i < ref.size(); ++i)
+                if (ref.phase[i] == static_cast<std::int32_t>(Phase::Wall)) (ref.wvx[i] == ref.vx[i] ? alone : reached)++;
+    }
+    // Both kinds of wall state are in the test: with fluid within the support and without.
+    EXPECT_GT(reached, 0u);
+    EXPECT_GT(alone, 0u);
 }
