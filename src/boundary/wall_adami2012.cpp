@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "neighbor/batch_avx512.hpp"
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
@@ -107,22 +108,14 @@ void wallSumsAvx512(const ParticleSet& ps, std::size_t w, const neighbor::StripL
                     Real& sw, Real& svx, Real& svy, Real& sp) {
     const __m512d xw = _mm512_set1_pd(ps.x[w]), yw = _mm512_set1_pd(ps.y[w]), rc2 = _mm512_set1_pd(rc2s),
                   invH = _mm512_set1_pd(k.invH), sigma = _mm512_set1_pd(k.sigma), one = _mm512_set1_pd(1.0),
-                  two = _mm512_set1_pd(2.0), half = _mm512_set1_pd(0.5), threeHalves = _mm512_set1_pd(1.5),
+                  two = _mm512_set1_pd(2.0), threeHalves = _mm512_set1_pd(1.5),
                   c075 = _mm512_set1_pd(0.75), c025 = _mm512_set1_pd(0.25), zero = _mm512_setzero_pd(),
                   lx = _mm512_set1_pd(lxs), invLx = _mm512_set1_pd(1.0 / lxs);
     __m512d aw = zero, avx = zero, avy = zero, ap = zero;
     for (std::uint32_t b = 0; b < nb; ++b) {
-        const std::uint32_t lo = bt[b].lo;
-        const std::int32_t hb = bt[b].hiBase;
-        const __mmask8 mlo = bt[b].loMask, mhi = bt[b].hiMask;
-        const auto lanes = static_cast<__mmask8>(mlo | mhi);
-        // The second run is read at hiBase + lane; hiBase may lie below 0 (see StripList::Batch),
-        // so the address is formed as an integer; only set lanes are touched.
-        auto hiPtr = [hb](auto* p) {
-            return reinterpret_cast<decltype(p)>(reinterpret_cast<std::intptr_t>(p) +
-                                                 static_cast<std::intptr_t>(hb) * static_cast<std::intptr_t>(sizeof(*p)));
-        };
-        auto ld = [&](const Real* p) { return _mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(mlo, p + lo), mhi, hiPtr(p)); };
+        const neighbor::BatchLanes bl(bt[b]);
+        const __mmask8 lanes = bl.mask();
+        auto ld = [&bl](const Real* p) { return bl.load(p); };
         __m512d dx = _mm512_sub_pd(xw, ld(ps.x.data()));
         if constexpr (Wrap)
             dx = _mm512_fnmadd_pd(
@@ -133,10 +126,7 @@ void wallSumsAvx512(const ParticleSet& ps, std::size_t w, const neighbor::StripL
             _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(lanes, r2raw, rc2, _CMP_LT_OQ), r2raw, zero, _CMP_GT_OQ);
         if (near == 0) continue;
         const __m512d r2 = _mm512_mask_blend_pd(near, one, r2raw);
-        __m512d ir = _mm512_rsqrt14_pd(r2);
-        const __m512d hr2 = _mm512_mul_pd(half, r2);
-        ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
-        ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
+        const __m512d ir = neighbor::rsqrtRefined(r2);
         const __m512d q = _mm512_mul_pd(_mm512_mul_pd(r2, ir), invH);
         const __m512d t = _mm512_sub_pd(two, q);
         // W = sigma (1 - 1.5 q^2 + 0.75 q^3) for q < 1, sigma 0.25 (2 - q)^3 beyond.
@@ -144,8 +134,7 @@ void wallSumsAvx512(const ParticleSet& ps, std::size_t w, const neighbor::StripL
         const __m512d inner = _mm512_fmadd_pd(q2, _mm512_fmsub_pd(c075, q, threeHalves), one);
         const __m512d outer = _mm512_mul_pd(c025, _mm512_mul_pd(t, _mm512_mul_pd(t, t)));
         const __m512d W = _mm512_mul_pd(sigma, _mm512_mask_blend_pd(_mm512_cmp_pd_mask(q, one, _CMP_LT_OQ), outer, inner));
-        const __m512i ph = _mm512_cvtepi32_epi64(
-            _mm256_mask_loadu_epi32(_mm256_maskz_loadu_epi32(mlo, ps.phase.data() + lo), mhi, hiPtr(ps.phase.data())));
+        const __m512i ph = bl.loadPhase(ps.phase.data());
         const __m512d gx = _mm512_permutexvar_pd(ph, gxTab), gy = _mm512_permutexvar_pd(ph, gyTab);
         const __m512d pg = _mm512_fmadd_pd(ld(ps.rho.data()), _mm512_fmadd_pd(gx, dx, _mm512_mul_pd(gy, dy)), ld(ps.p.data()));
         aw = _mm512_mask_add_pd(aw, near, aw, W);

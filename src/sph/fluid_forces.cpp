@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "neighbor/batch_avx512.hpp"
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -104,8 +105,7 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
 template <bool Wrap, bool Rep, bool Walls, bool Uniform>
 void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Batch* bt, std::uint32_t nb,
                     Real& drho, Real& ax, Real& ay) {
-    const __m512d one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0), half = _mm512_set1_pd(0.5),
-                  threeHalves = _mm512_set1_pd(1.5);
+    const __m512d one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
     const __m512d xi = _mm512_set1_pd(pi.x), yi = _mm512_set1_pd(pi.y), vxi = _mm512_set1_pd(pi.vx),
                   vyi = _mm512_set1_pd(pi.vy), vvxi = _mm512_set1_pd(pi.vvx), vvyi = _mm512_set1_pd(pi.vvy),
                   pri = _mm512_set1_pd(pi.pr), iri = _mm512_set1_pd(pi.ir), mui = _mm512_set1_pd(pi.mu),
@@ -125,17 +125,9 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
     const __m512i wallPhase = _mm512_set1_epi64(kWall);
     __m512d sr = zero, sx = zero, sy = zero;
     for (std::uint32_t k = 0; k < nb; ++k) {
-        const std::uint32_t lo = bt[k].lo;
-        const std::int32_t hb = bt[k].hiBase;
-        const __mmask8 mlo = bt[k].loMask, mhi = bt[k].hiMask;
-        const auto lanes = static_cast<__mmask8>(mlo | mhi);
-        // Lanes of the second run, read at hiBase + lane (hiBase may lie a few below 0: the
-        // address is formed as an integer, only set lanes are touched).
-        auto hiPtr = [hb](auto* p) {
-            return reinterpret_cast<decltype(p)>(reinterpret_cast<std::intptr_t>(p) +
-                                                 static_cast<std::intptr_t>(hb) * static_cast<std::intptr_t>(sizeof(*p)));
-        };
-        auto ld = [&](const Real* p) { return _mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(mlo, p + lo), mhi, hiPtr(p)); };
+        const neighbor::BatchLanes bl(bt[k]);
+        const __mmask8 lanes = bl.mask();
+        auto ld = [&bl](const Real* p) { return bl.load(p); };
         __m512d dx = _mm512_sub_pd(xi, ld(in.x));
         if constexpr (Wrap)
             dx = _mm512_fnmadd_pd(
@@ -148,7 +140,7 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
         __m512i ph = _mm512_setzero_si512();
         __mmask8 store = near;  // lanes whose j receives its share (not walls)
         if constexpr (Rep || Walls)
-            ph = _mm512_cvtepi32_epi64(_mm256_mask_loadu_epi32(_mm256_maskz_loadu_epi32(mlo, in.phase + lo), mhi, hiPtr(in.phase)));
+            ph = bl.loadPhase(in.phase);
         if constexpr (Walls) {
             store = _mm512_mask_cmpneq_epi64_mask(near, ph, wallPhase);
             if (pi.wall) near = store;
@@ -156,11 +148,7 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
         }
         // Lanes off `near` compute garbage (even 1/0) that no sum or store ever takes.
         const __m512d r2 = r2raw;
-        // 1/r: estimate, two Newton steps y <- y (3/2 - r2/2 y^2).
-        __m512d ir = _mm512_rsqrt14_pd(r2);
-        const __m512d hr2 = _mm512_mul_pd(half, r2);
-        ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
-        ir = _mm512_mul_pd(ir, _mm512_fnmadd_pd(hr2, _mm512_mul_pd(ir, ir), threeHalves));
+        const __m512d ir = neighbor::rsqrtRefined(r2);  // 1/r
         // F = fInA + fInB r/h for r < h, fOut (2 - r/h)^2 / r beyond.
         const __m512d r = _mm512_mul_pd(r2, ir);
         const __m512d t = _mm512_fnmadd_pd(r, invH, two);
@@ -214,17 +202,8 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
         sx = _mm512_mask_add_pd(sx, near, sx, six);
         sy = _mm512_mask_add_pd(sy, near, sy, siy);
         // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
-        const auto slo = static_cast<__mmask8>(store & mlo), shi = static_cast<__mmask8>(store & mhi);
-        auto addTo = [&](Real* p, __m512d c) {
-            const __m512d v = _mm512_add_pd(_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(slo, p + lo), shi, hiPtr(p)), c);
-            _mm512_mask_storeu_pd(p + lo, slo, v);
-            _mm512_mask_storeu_pd(hiPtr(p), shi, v);
-        };
-        auto subFrom = [&](Real* p, __m512d c) {
-            const __m512d v = _mm512_sub_pd(_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(slo, p + lo), shi, hiPtr(p)), c);
-            _mm512_mask_storeu_pd(p + lo, slo, v);
-            _mm512_mask_storeu_pd(hiPtr(p), shi, v);
-        };
+        auto addTo = [&](Real* p, __m512d c) { bl.store(p, _mm512_add_pd(bl.load(p, store), c), store); };
+        auto subFrom = [&](Real* p, __m512d c) { bl.store(p, _mm512_sub_pd(bl.load(p, store), c), store); };
         addTo(in.drho, mC);
         subFrom(in.ax, sjx);
         subFrom(in.ay, sjy);
