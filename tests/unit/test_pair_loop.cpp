@@ -54,6 +54,11 @@ struct Messy {
         fp.setRepulsionConservingMomentum(Phase::Cytoplasm, Phase::Membrane, rm, 1100 * kDx * kDx, 1098 * kDx * kDx);
         fp.setRepulsion(Phase::Plasma, Phase::Wall, {50.0, kDx});
     }
+    /// Sort the particles for the list and build it (as Simulation does).
+    void sortAndBuild(neighbor::StripList& l, Real rc, Real skin) {
+        ps.permute(l.sortOrder(box, rc, skin, ps.x, ps.y));
+        l.build(box, rc, skin, ps.x, ps.y);
+    }
 };
 
 Real maxAbs(const std::vector<Real>& v) {
@@ -67,8 +72,7 @@ TEST(HalfList, EachPairOnceWithTheLargerIndexAndOnlyInTheNextBlock) {
     Messy m;
     const Real rc = 2 * m.fp.h, skin = 0.05 * rc;
     neighbor::StripList l;
-    m.ps.permute(l.sortOrder(m.box, rc, skin, m.ps.x, m.ps.y));
-    l.build(m.box, rc, skin, m.ps.x, m.ps.y);
+    m.sortAndBuild(l, rc, skin);
     std::set<std::pair<std::uint32_t, std::uint32_t>> full, half;
     for (std::uint32_t i = 0; i < m.ps.size(); ++i) {
         l.forEachNeighbor(i, m.ps.x.data(), m.ps.y.data(), [&](std::uint32_t j, Real, Real, Real) {
@@ -100,8 +104,7 @@ TEST(HalfList, RatesEqualTheGatherOverTheCellList) {
     sph::FluidForces ff(m.fp);
     const Real rc = ff.kernel().support(), skin = 0.05 * rc;
     neighbor::StripList l;
-    m.ps.permute(l.sortOrder(m.box, rc, skin, m.ps.x, m.ps.y));
-    l.build(m.box, rc, skin, m.ps.x, m.ps.y);
+    m.sortAndBuild(l, rc, skin);
     // Move particles by up to 0.3 skin, some across the seam: the list stays valid.
     std::mt19937 gen(9);
     std::uniform_real_distribution<Real> d(-0.2 * skin, 0.2 * skin);
@@ -141,8 +144,7 @@ TEST(HalfList, WallStateEqualsTheGatherOverTheCellList) {
     sph::FluidForces ff(m.fp);
     const Real rc = ff.kernel().support(), skin = 0.05 * rc;
     neighbor::StripList l;
-    m.ps.permute(l.sortOrder(m.box, rc, skin, m.ps.x, m.ps.y));
-    l.build(m.box, rc, skin, m.ps.x, m.ps.y);
+    m.sortAndBuild(l, rc, skin);
     neighbor::CellList cells;
     cells.build(m.box, rc, m.ps.x, m.ps.y);
     ff.computePressure(m.ps);
