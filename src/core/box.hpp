@@ -15,6 +15,14 @@ struct Box {
     /// Minimum-image separation along x (periodic); y is not periodic.
     Real wrapDx(Real dx) const noexcept { return dx - lx() * std::nearbyint(dx / lx()); }
     Vec2 minimumImage(Vec2 d) const noexcept { return {wrapDx(d.x), d.y}; }
+    /// Map x into [xlo, xhi) for x less than one box length outside it (a particle's move in
+    /// one step), without floor or division so that loops over particles vectorise; the
+    /// guards refuse anything that ends up outside (Simulation::checkGuards).
+    constexpr Real wrapXOnce(Real x) const noexcept {
+        Real s = x < xlo ? x + lx() : (x >= xhi ? x - lx() : x);
+        s = s >= xhi ? s - lx() : s;  // round-off at the upper edge, as wrapX
+        return s < xlo ? xlo : s;
+    }
     /// Map x into [xlo, xhi).
     Real wrapX(Real x) const noexcept {
         Real s = x - lx() * std::floor((x - xlo) / lx());

@@ -3,7 +3,7 @@
 namespace rbcsph::integrate {
 
 namespace {
-/// The loop of kick (dtKick) then drift (dtDrift; 0: none), on raw pointers so that it
+/// The loop of kick (dtKick) then, if Drift, drift (dtDrift), on raw pointers so that it
 /// vectorises. Walls have zero rates (FluidForces), but are skipped explicitly anyway.
 template <bool Drift>
 void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift) {
@@ -18,7 +18,7 @@ void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift) {
     const Real* __restrict ay = ps.ay.data();
     const Real* __restrict drho = ps.drho.data();
     const std::int32_t* __restrict phase = ps.phase.data();
-    const Real xlo = box.xlo, xhi = box.xhi, lx = box.lx();
+    const Box bx = box;
 #pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const Real k = phase[i] == wall ? 0.0 : dtKick;
@@ -27,13 +27,7 @@ void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift) {
         vy[i] = w;
         rho[i] += k * drho[i];
         if constexpr (Drift) {
-            const Real xn = x[i] + dtDrift * u;
-            // Into [xlo, xhi) as Box::wrapX does, for a move shorter than the box (a particle
-            // crossing the box in one step has long been stopped by the time-step guard);
-            // written without floor so that the loop vectorises.
-            Real wr = xn < xlo ? xn + lx : (xn >= xhi ? xn - lx : xn);
-            wr = wr >= xhi ? wr - lx : wr;
-            x[i] = wr < xlo ? xlo : wr;
+            x[i] = bx.wrapXOnce(x[i] + dtDrift * u);
             y[i] += dtDrift * w;
         }
     }

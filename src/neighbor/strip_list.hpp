@@ -125,43 +125,32 @@ public:
     /// forEachNeighbor with j > i.
     template <class F>
     void forEachHalfNeighbor(std::size_t i, const Real* x, const Real* y, F&& f) const {
-        const Real xi = x[i], yi = y[i];
-        const Real rc2 = cutoff_ * cutoff_;
-        const bool wrap = nearEdge_[i] != 0;
-        const Real lx = box_.lx(), invLx = 1.0 / lx;
         const Batch* bt = batches(i);
         for (std::uint32_t k = 0; k < batchCount(i); ++k)
-            for (std::uint32_t lane = 0; lane < 8; ++lane) {
-                if (!(bt[k].mask() >> lane & 1u)) continue;
-                const std::uint32_t j = bt[k].index(lane);
-                Real dx = xi - x[j];
-                if (wrap) dx -= lx * std::nearbyint(dx * invLx);
-                const Real dy = yi - y[j];
-                const Real r2 = dx * dx + dy * dy;
-                if (r2 < rc2 && r2 > 0) f(j, dx, dy, r2);
-            }
+            for (std::uint32_t lane = 0; lane < 8; ++lane)
+                if (bt[k].mask() >> lane & 1u) visitIfNear(i, bt[k].index(lane), x, y, f);
     }
 
     /// Visit every j != i with 0 < |r_i - r_j|^2 < cutoff^2 (minimum image along x), in a
     /// fixed order: f(j, dx, dy, r2) with (dx, dy) = r_i - r_j.
     template <class F>
     void forEachNeighbor(std::size_t i, const Real* x, const Real* y, F&& f) const {
-        const Real xi = x[i], yi = y[i];
-        const Real rc2 = cutoff_ * cutoff_;
-        const bool wrap = nearEdge_[i] != 0;
-        const Real lx = box_.lx(), invLx = 1.0 / lx;
         const Range* r = ranges(i);
         for (std::uint32_t k = 0; k < count_[i]; ++k)
-            for (std::uint32_t j = r[k].begin; j < r[k].end; ++j) {
-                Real dx = xi - x[j];
-                if (wrap) dx -= lx * std::nearbyint(dx * invLx);
-                const Real dy = yi - y[j];
-                const Real r2 = dx * dx + dy * dy;
-                if (r2 < rc2 && r2 > 0) f(j, dx, dy, r2);
-            }
+            for (std::uint32_t j = r[k].begin; j < r[k].end; ++j) visitIfNear(i, j, x, y, f);
     }
 
 private:
+    /// f(j, dx, dy, r2) if 0 < r2 < cutoff^2, (dx, dy) = r_i - r_j (minimum image along x for
+    /// particles near the periodic edge).
+    template <class F>
+    void visitIfNear(std::size_t i, std::uint32_t j, const Real* x, const Real* y, F& f) const {
+        const Real dx = nearEdge_[i] != 0 ? box_.wrapDx(x[i] - x[j]) : x[i] - x[j];
+        const Real dy = y[i] - y[j];
+        const Real r2 = dx * dx + dy * dy;
+        if (r2 < cutoff_ * cutoff_ && r2 > 0) f(j, dx, dy, r2);
+    }
+
     Box box_{};
     Real cutoff_ = 0, skin_ = 0;
     Real stripHeight_ = 0;

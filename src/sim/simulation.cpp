@@ -109,14 +109,15 @@ void Simulation::computeForces() {
 void Simulation::checkGuards() const {
     const std::size_t n = ps_.size();
     const Box& b = params_.box;
-    auto ok = [&](std::size_t i) {
+    // The exact checks of one particle: 0 if it passes, else the first guard it trips.
+    auto trips = [&](std::size_t i) {
         const bool finite = std::isfinite(ps_.x[i]) && std::isfinite(ps_.y[i]) && std::isfinite(ps_.vx[i]) &&
                             std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&
                             std::isfinite(ps_.ay[i]);
         const bool inside = ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi && ps_.x[i] >= b.xlo && ps_.x[i] < b.xhi;
         const Real rho0 = params_.fluid.phases.rho0[static_cast<std::size_t>(ps_.phase[i])];
         const bool band = std::fabs(ps_.rho[i] / rho0 - 1.0) <= params_.densityBand;
-        return finite && inside && band;
+        return !finite ? 1 : !inside ? 2 : !band ? 3 : 0;
     };
     // Fast pass (vectorised, no branches): is anything wrong at all? A NaN or Inf anywhere
     // makes the sum below NaN; then the exact checks find the first offender.
@@ -150,20 +151,12 @@ void Simulation::checkGuards() const {
         if (sum == 0 && outside == 0) return;
     }
     // First offending particle (smallest index) for a deterministic message.
-    std::size_t bad = n;
-    for (std::size_t i = 0; i < n && bad == n; ++i)
-        if (!ok(i)) bad = i;
-    if (bad == n) return;
+    std::size_t i = 0;
     int kind = 0;
-    const std::size_t i = bad;
+    while (i < n && (kind = trips(i)) == 0) ++i;
+    if (kind == 0) return;
     std::ostringstream os;
     os.precision(6);
-    const bool finite = std::isfinite(ps_.x[i]) && std::isfinite(ps_.y[i]) && std::isfinite(ps_.vx[i]) &&
-                        std::isfinite(ps_.vy[i]) && std::isfinite(ps_.rho[i]) && std::isfinite(ps_.ax[i]) &&
-                        std::isfinite(ps_.ay[i]);
-    if (!finite) kind = 1;
-    else if (!(ps_.y[i] >= b.ylo && ps_.y[i] <= b.yhi && ps_.x[i] >= b.xlo && ps_.x[i] < b.xhi)) kind = 2;
-    else kind = 3;
     const char* what = kind == 1 ? "non-finite value (NaN or Inf)"
                      : kind == 2 ? "particle left the domain (moved more than the box in a step, or out along y)"
                                  : "density outside its band";

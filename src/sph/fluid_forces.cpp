@@ -1,6 +1,8 @@
 #include "sph/fluid_forces.hpp"
 
+#include <array>
 #include <cmath>
+#include <utility>
 
 #include "core/error.hpp"
 #include "neighbor/batch_avx512.hpp"
@@ -212,6 +214,21 @@ void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::Strip
     ax = _mm512_reduce_add_pd(sx);
     ay = _mm512_reduce_add_pd(sy);
 }
+
+/// The compiled variants, indexed by a particle's flags (FluidForces::kWrap | kRep | kWalls |
+/// kUniform); Uniform is only ever set without Rep and Walls.
+using PairKernel = void (*)(const PairInputs&, const PairI&, const neighbor::StripList::Batch*, std::uint32_t, Real&,
+                            Real&, Real&);
+template <std::size_t F>
+constexpr PairKernel variant() {
+    constexpr bool wrap = F & 1, rep = F & 2, walls = F & 4;
+    return &pairHalfAvx512<wrap, rep, walls, (F & 8) != 0 && !rep && !walls>;
+}
+template <std::size_t... F>
+constexpr std::array<PairKernel, sizeof...(F)> variantTable(std::index_sequence<F...>) {
+    return {variant<F>()...};
+}
+constexpr auto kAvx512Variants = variantTable(std::make_index_sequence<16>{});
 #endif
 
 }  // namespace
@@ -301,7 +318,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
     }
 }
 
-void FluidForces::refreshPairFlags(const ParticleSet& ps, const neighbor::StripList& list) {
+void FluidForces::refreshListCache(const ParticleSet& ps, const neighbor::StripList& list) {
     const std::size_t n = ps.size();
     pairFlags_.assign(n, 0);
     const auto& rep = params_.repulsion;
@@ -324,6 +341,9 @@ void FluidForces::refreshPairFlags(const ParticleSet& ps, const neighbor::StripL
         if (uniform && !(f & (kRep | kWalls))) f |= kUniform;
         pairFlags_[i] = f;
     }
+    blockWork_.resize(list.blockCount());
+    for (std::size_t b = 0; b < blockWork_.size(); ++b)
+        blockWork_[b] = list.batchIndex(list.blockBegin(b + 1)) - list.batchIndex(list.blockBegin(b)) + 1;
     flagsGeneration_ = list.generation();
 }
 
@@ -332,11 +352,10 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     RBCSPH_CHECK_GE(list.cutoff(), kernel_.support() * (1.0 - 1e-12));
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     const std::size_t n = ps.size();
-    if (flagsGeneration_ != list.generation() || pairFlags_.size() != n) refreshPairFlags(ps, list);
-    for (auto* v : {&pOverRho2_, &invRho_, &mu_, &vvx_, &vvy_, &ownDrho_, &ownAx_, &ownAy_}) v->resize(n);
+    if (flagsGeneration_ != list.generation() || pairFlags_.size() != n) refreshListCache(ps, list);
+    for (auto* v : {&pOverRho2_, &invRho_, &muIr_, &vvx_, &vvy_, &ownDrho_, &ownAx_, &ownAy_}) v->resize(n);
     // Once per particle: p/rho^2, 1/rho, mu/rho, the viscous velocity (walls: Adami's
     // extrapolated one), so the loop holds no divisions; the rates start from the body force.
-    std::vector<Real>& muIr = mu_;
     {
         // Raw, unaliased pointers so that the loop vectorises.
         const Real* __restrict rho = ps.rho.data();
@@ -348,7 +367,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
         const std::int32_t* __restrict phase = ps.phase.data();
         Real* __restrict oIr = invRho_.data();
         Real* __restrict oPr = pOverRho2_.data();
-        Real* __restrict oMuIr = muIr.data();
+        Real* __restrict oMuIr = muIr_.data();
         Real* __restrict oVvx = vvx_.data();
         Real* __restrict oVvy = vvy_.data();
         Real* __restrict drho = ps.drho.data();
@@ -375,7 +394,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     }
     const CubicSpline2D& k = kernel_;
     const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), vvx_.data(), vvy_.data(),
-                        ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr.data(), ps.phase.data(),
+                        ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr_.data(), ps.phase.data(),
                         ps.drho.data(), ps.ax.data(), ps.ay.data(),
                         list.cutoff() < k.support() ? list.cutoff() * list.cutoff() : k.support() * k.support(),
                         params_.etaFactor * params_.h * params_.h, k.invH, -3.0 * k.sigma * k.invH * k.invH,
@@ -400,20 +419,9 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
         const std::uint32_t nb = list.batchCount(i);
         Real drho = 0, ax = 0, ay = 0;
 #if defined(__AVX512F__)
-        if (!scalar) {
-            switch (f) {
-                case 0: pairHalfAvx512<false, false, false, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWrap: pairHalfAvx512<true, false, false, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kUniform: pairHalfAvx512<false, false, false, true>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWrap | kUniform: pairHalfAvx512<true, false, false, true>(in, pi, bt, nb, drho, ax, ay); break;
-                case kRep: pairHalfAvx512<false, true, false, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWrap | kRep: pairHalfAvx512<true, true, false, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWalls: pairHalfAvx512<false, false, true, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kWrap | kWalls: pairHalfAvx512<true, false, true, false>(in, pi, bt, nb, drho, ax, ay); break;
-                case kRep | kWalls: pairHalfAvx512<false, true, true, false>(in, pi, bt, nb, drho, ax, ay); break;
-                default: pairHalfAvx512<true, true, true, false>(in, pi, bt, nb, drho, ax, ay); break;
-            }
-        } else
+        static_assert(kWrap == 1 && kRep == 2 && kWalls == 4 && kUniform == 8, "kAvx512Variants' index");
+        if (!scalar) kAvx512Variants[f](in, pi, bt, nb, drho, ax, ay);
+        else
 #endif
         {
             if (f & kWrap) pairHalfScalar<true>(in, pi, bt, nb, drho, ax, ay);
@@ -431,9 +439,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     // Each thread takes a contiguous share of a colour's blocks of about equal work (batches),
     // not of equal count: wall blocks have little. Which thread runs a block does not change
     // any sum.
-    std::vector<std::size_t> work(blocks);
-    for (std::size_t b = 0; b < blocks; ++b)
-        work[b] = list.batchIndex(list.blockBegin(b + 1)) - list.batchIndex(list.blockBegin(b)) + 1;
+    const std::vector<std::size_t>& work = blockWork_;
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
         std::size_t t = 0, nt = 1;

@@ -79,11 +79,14 @@ public:
     void useScalarPairLoop(bool on) noexcept { scalarPairLoop_ = on; }
 
 private:
-    void refreshPairFlags(const ParticleSet& ps, const neighbor::StripList& list);
+    /// What depends only on the list (and the phases): pairFlags_, blockWork_.
+    void refreshListCache(const ParticleSet& ps, const neighbor::StripList& list);
 
     FluidParams params_;
     CubicSpline2D kernel_;
-    std::vector<Real> pOverRho2_, invRho_, mu_;  // the StripList path keeps mu/rho in mu_
+    std::vector<Real> pOverRho2_, invRho_;
+    std::vector<Real> mu_;    // the CellList path: mu per particle
+    std::vector<Real> muIr_;  // the StripList path: mu/rho per particle
     // Per particle, for the pair loop: viscous velocity (walls: Adami's extrapolated one).
     std::vector<Real> vvx_, vvy_;
     // Per particle: the sums of its own half-list pairs, added to the rates at the end.
@@ -91,6 +94,8 @@ private:
     // Per particle, per list build: which variant of the pair loop its candidates need.
     static constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4, kUniform = 8;
     std::vector<std::uint8_t> pairFlags_;
+    // Per block of the list: its batches + 1, the work the threads share out.
+    std::vector<std::size_t> blockWork_;
     std::uint64_t flagsGeneration_ = ~std::uint64_t{0};
     bool scalarPairLoop_ = false;
 };

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <string>
 #include <random>
 #include <set>
 #include <utility>
@@ -61,10 +63,33 @@ struct Messy {
     }
 };
 
+/// The messy state sorted and listed as Simulation does (support 2h, skin 5 % of it).
+struct Listed {
+    Messy m;
+    sph::FluidForces ff{m.fp};
+    Real rc = ff.kernel().support(), skin = 0.05 * rc;
+    neighbor::StripList l;
+    Listed() { m.sortAndBuild(l, rc, skin); }
+};
+
 Real maxAbs(const std::vector<Real>& v) {
     Real m = 0;
     for (Real a : v) m = std::max(m, std::fabs(a));
     return m;
+}
+
+/// Every particle's value of each field within 1e-12 of the field's largest |value|; the
+/// first particle that is not, named. The loops compared add the same terms in different
+/// orders: with ~24 terms per particle of either sign the round-off is a few 1e-16 of the
+/// largest term, and a missing or doubled pair is >1e-3 of a value here.
+void expectSameFields(const ParticleSet& ref, const ParticleSet& got,
+                      std::initializer_list<std::vector<Real> ParticleSet::*> fields, const std::string& what) {
+    for (auto f : fields) {
+        const Real scale = maxAbs(ref.*f);
+        ASSERT_GT(scale, 0.0) << what;
+        for (std::size_t i = 0; i < ref.size(); ++i)
+            ASSERT_NEAR((got.*f)[i], (ref.*f)[i], 1e-12 * scale) << what << ", particle " << i << " phase " << ref.phase[i];
+    }
 }
 }  // namespace
 
@@ -100,12 +125,10 @@ TEST(HalfList, EachPairOnceWithTheLargerIndexAndOnlyInTheNextBlock) {
 }
 
 TEST(HalfList, RatesEqualTheGatherOverTheCellList) {
-    Messy m;
-    sph::FluidForces ff(m.fp);
-    const Real rc = ff.kernel().support(), skin = 0.05 * rc;
-    neighbor::StripList l;
-    m.sortAndBuild(l, rc, skin);
-    // Move particles by up to 0.3 skin, some across the seam: the list stays valid.
+    Listed s;
+    auto& [m, ff, rc, skin, l] = s;
+    // Move particles by up to 0.2 skin along each axis, some across the seam: the list stays
+    // valid (rebuilds come at 0.5 skin).
     std::mt19937 gen(9);
     std::uniform_real_distribution<Real> d(-0.2 * skin, 0.2 * skin);
     for (std::size_t i = 0; i < m.ps.size(); ++i)
@@ -125,26 +148,14 @@ TEST(HalfList, RatesEqualTheGatherOverTheCellList) {
         ParticleSet got = m.ps;
         ff.useScalarPairLoop(scalar);
         ff.computeRates(got, l);
-        // Tolerance: the two loops add the same terms in different orders; with ~24 terms per
-        // particle of either sign the round-off is a few 1e-16 of the largest term. 1e-12 of
-        // the largest rate leaves room for that and catches any missing or doubled pair
-        // (one pair is >1e-3 of a rate here).
-        for (auto f : {&ParticleSet::drho, &ParticleSet::ax, &ParticleSet::ay}) {
-            const Real scale = maxAbs(ref.*f);
-            ASSERT_GT(scale, 0.0);
-            for (std::size_t i = 0; i < ref.size(); ++i)
-                ASSERT_NEAR((got.*f)[i], (ref.*f)[i], 1e-12 * scale)
-                    << (scalar ? "scalar" : "vector") << " loop, particle " << i << " phase " << ref.phase[i];
-        }
+        expectSameFields(ref, got, {&ParticleSet::drho, &ParticleSet::ax, &ParticleSet::ay},
+                         scalar ? "scalar loop" : "vector loop");
     }
 }
 
 TEST(HalfList, WallStateEqualsTheGatherOverTheCellList) {
-    Messy m;
-    sph::FluidForces ff(m.fp);
-    const Real rc = ff.kernel().support(), skin = 0.05 * rc;
-    neighbor::StripList l;
-    m.sortAndBuild(l, rc, skin);
+    Listed s;
+    auto& [m, ff, rc, skin, l] = s;
     neighbor::CellList cells;
     cells.build(m.box, rc, m.ps.x, m.ps.y);
     ff.computePressure(m.ps);
@@ -159,17 +170,11 @@ TEST(HalfList, WallStateEqualsTheGatherOverTheCellList) {
         boundary::WallsAdami2012 walls;
         walls.useScalarLoop(scalar);
         walls.update(got, l, ff, g);
-        // Same terms in another order: round-off, ~1e-16 of the largest (see the rates test).
-        for (auto f : {&ParticleSet::p, &ParticleSet::rho, &ParticleSet::wvx, &ParticleSet::wvy}) {
-            const Real scale = maxAbs(ref.*f);
-            ASSERT_GT(scale, 0.0);
-            for (std::size_t i = 0; i < ref.size(); ++i)
-                ASSERT_NEAR((got.*f)[i], (ref.*f)[i], 1e-12 * scale) << (scalar ? "scalar" : "vector") << ", particle " << i;
-        }
-        if (!scalar)
-            for (std::size_t i = 0; i < ref.size(); ++i)
-                if (ref.phase[i] == static_cast<std::int32_t>(Phase::Wall)) (ref.wvx[i] == ref.vx[i] ? alone : reached)++;
+        expectSameFields(ref, got, {&ParticleSet::p, &ParticleSet::rho, &ParticleSet::wvx, &ParticleSet::wvy},
+                         scalar ? "scalar loop" : "vector loop");
     }
+    for (std::size_t i = 0; i < ref.size(); ++i)
+        if (ref.phase[i] == static_cast<std::int32_t>(Phase::Wall)) (ref.wvx[i] == ref.vx[i] ? alone : reached)++;
     // Both kinds of wall state are in the test: with fluid within the support and without.
     EXPECT_GT(reached, 0u);
     EXPECT_GT(alone, 0u);
