@@ -112,6 +112,8 @@ public:
     const Batch* batches(std::size_t i) const noexcept { return batches_.data() + batchStart_[i]; }
     /// Index of particle i's first batch (i = size(): the total), for sharing out work.
     std::uint32_t batchIndex(std::size_t i) const noexcept { return batchStart_[i]; }
+    /// All of them: particle i's batches are [batchStarts()[i], batchStarts()[i + 1]).
+    const std::uint32_t* batchStarts() const noexcept { return batchStart_.data(); }
     /// Total batches, and the lanes they use, over all particles (for the benchmarks).
     std::size_t batchTotal() const noexcept { return batches_.size(); }
     std::size_t batchLanesUsed() const;

@@ -97,128 +97,167 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
 }
 
 #if defined(__AVX512F__)
+/// Particles [i0, i1) of one phase and one variant (FluidForces' flags), with their batches
+/// from `bt` on (consecutive particles' batches are consecutive) and their own sums to `own*`.
+struct PairRun {
+    std::size_t i0, i1;
+    const neighbor::StripList::Batch* bt;
+    const std::uint32_t* batchStart;  ///< particle i's batches: [batchStart[i], batchStart[i + 1])
+    const RepRow* rep;
+    Real mu;
+    bool wall;
+    Real *ownDrho, *ownAx, *ownAy;
+};
+
 /// The same pairs, 8 lanes at a time with lane masks (no branches on the data): the i sums in
 /// registers, the j contributions added to memory at once (masked stores of the two windows).
 /// 1/sqrt and 1/(r^2 + eta^2) by the 14-bit hardware estimates and two Newton steps (relative
 /// error ~1e-16, i.e. round-off). Rep: some pair of i has repulsion wired; Walls: i is a wall
 /// or has wall candidates (wall-wall pairs skipped, walls' own rates left alone, their
 /// extrapolated velocity in the viscous term); Uniform: every candidate has i's mass and
-/// viscosity (m_j = m_i: i's and j's shares are the same products).
+/// viscosity (m_j = m_i: i's and j's shares are the same products). One call runs a whole
+/// run of particles, so the constants are set up once per run, not once per particle.
 template <bool Wrap, bool Rep, bool Walls, bool Uniform>
-void pairHalfAvx512(const PairInputs& in, const PairI& pi, const neighbor::StripList::Batch* bt, std::uint32_t nb,
-                    Real& drho, Real& ax, Real& ay) {
+void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
+    // Local, unaliased copies: the stores to the rates cannot change them, so they stay in
+    // registers across the batches.
+    const Real* __restrict xs = in.x;
+    const Real* __restrict ys = in.y;
+    const Real* __restrict vxs = in.vx;
+    const Real* __restrict vys = in.vy;
+    const Real* __restrict vvxs = in.vvx;
+    const Real* __restrict vvys = in.vvy;
+    const Real* __restrict ms = in.m;
+    const Real* __restrict prs = in.pr;
+    const Real* __restrict irs = in.ir;
+    const Real* __restrict muIrs = in.muIr;
+    const std::int32_t* __restrict phases = in.phase;
+    Real* const drhoOut = in.drho;
+    Real* const axOut = in.ax;
+    Real* const ayOut = in.ay;
     const __m512d one = _mm512_set1_pd(1.0), two = _mm512_set1_pd(2.0);
-    const __m512d xi = _mm512_set1_pd(pi.x), yi = _mm512_set1_pd(pi.y), vxi = _mm512_set1_pd(pi.vx),
-                  vyi = _mm512_set1_pd(pi.vy), vvxi = _mm512_set1_pd(pi.vvx), vvyi = _mm512_set1_pd(pi.vvy),
-                  pri = _mm512_set1_pd(pi.pr), iri = _mm512_set1_pd(pi.ir), mui = _mm512_set1_pd(pi.mu),
-                  mi = _mm512_set1_pd(pi.m);
     const __m512d rc2 = _mm512_set1_pd(in.rc2), eta2 = _mm512_set1_pd(in.eta2), invH = _mm512_set1_pd(in.invH),
                   fInA = _mm512_set1_pd(in.fInA), fOut = _mm512_set1_pd(in.fOut),
                   lx = _mm512_set1_pd(in.lx), invLx = _mm512_set1_pd(in.invLx), zero = _mm512_setzero_pd(),
                   fInBr = _mm512_set1_pd(in.fInB * in.invH), hh = _mm512_set1_pd(1.0 / in.invH),
-                  twoMuIri = _mm512_set1_pd(2.0 * pi.mu * pi.ir);
+                  mui = _mm512_set1_pd(run.mu);
     __m512d tabD = zero, tabDj = zero, tabR = zero;
     if constexpr (Rep) {
-        const RepRow& rr = *pi.rep;
+        const RepRow& rr = *run.rep;
         tabD = _mm512_setr_pd(rr.D[0], rr.D[1], rr.D[2], rr.D[3], 0, 0, 0, 0);
         tabDj = _mm512_setr_pd(rr.Dj[0], rr.Dj[1], rr.Dj[2], rr.Dj[3], 0, 0, 0, 0);
         tabR = _mm512_setr_pd(rr.r0sq[0], rr.r0sq[1], rr.r0sq[2], rr.r0sq[3], 0, 0, 0, 0);
     }
     const __m512i wallPhase = _mm512_set1_epi64(kWall);
-    __m512d sr = zero, sx = zero, sy = zero;
-    for (std::uint32_t k = 0; k < nb; ++k) {
-        const neighbor::BatchLanes bl(bt[k]);
-        const __mmask8 lanes = bl.mask();
-        auto ld = [&bl](const Real* p) { return bl.load(p); };
-        __m512d dx = _mm512_sub_pd(xi, ld(in.x));
-        if constexpr (Wrap)
-            dx = _mm512_fnmadd_pd(
-                lx, _mm512_roundscale_pd(_mm512_mul_pd(dx, invLx), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC), dx);
-        const __m512d dy = _mm512_sub_pd(yi, ld(in.y));
-        const __m512d r2raw = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
-        __mmask8 near = _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(lanes, r2raw, rc2, _CMP_LT_OQ), r2raw, zero,
-                                                _CMP_GT_OQ);
-        if (near == 0) continue;
-        __m512i ph = _mm512_setzero_si512();
-        __mmask8 store = near;  // lanes whose j receives its share (not walls)
-        if constexpr (Rep || Walls)
-            ph = bl.loadPhase(in.phase);
+    const bool iWall = run.wall;
+    const neighbor::StripList::Batch* bt = run.bt;
+    for (std::size_t i = run.i0; i < run.i1; ++i) {
+        const __m512d xi = _mm512_set1_pd(xs[i]), yi = _mm512_set1_pd(ys[i]), vxi = _mm512_set1_pd(vxs[i]),
+                      vyi = _mm512_set1_pd(vys[i]), pri = _mm512_set1_pd(prs[i]), mi = _mm512_set1_pd(ms[i]);
+        __m512d vvxi = zero, vvyi = zero, iri = zero, twoMuIri = zero;
         if constexpr (Walls) {
-            store = _mm512_mask_cmpneq_epi64_mask(near, ph, wallPhase);
-            if (pi.wall) near = store;
+            vvxi = _mm512_set1_pd(vvxs[i]);
+            vvyi = _mm512_set1_pd(vvys[i]);
+        }
+        if constexpr (Uniform) twoMuIri = _mm512_set1_pd(2.0 * run.mu * irs[i]);
+        else iri = _mm512_set1_pd(irs[i]);
+        const neighbor::StripList::Batch* const btEnd = bt + (run.batchStart[i + 1] - run.batchStart[i]);
+        __m512d sr = zero, sx = zero, sy = zero;
+        for (; bt != btEnd; ++bt) {
+            const neighbor::BatchLanes bl(*bt);
+            const __mmask8 lanes = bl.mask();
+            auto ld = [&bl](const Real* p) { return bl.load(p); };
+            __m512d dx = _mm512_sub_pd(xi, ld(xs));
+            if constexpr (Wrap)
+                dx = _mm512_fnmadd_pd(
+                    lx, _mm512_roundscale_pd(_mm512_mul_pd(dx, invLx), _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC),
+                    dx);
+            const __m512d dy = _mm512_sub_pd(yi, ld(ys));
+            const __m512d r2raw = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+            __mmask8 near = _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(lanes, r2raw, rc2, _CMP_LT_OQ), r2raw,
+                                                    zero, _CMP_GT_OQ);
             if (near == 0) continue;
-        }
-        // Lanes off `near` compute garbage (even 1/0) that no sum or store ever takes.
-        const __m512d r2 = r2raw;
-        const __m512d ir = neighbor::rsqrtRefined(r2);  // 1/r
-        // F = fInA + fInB r/h for r < h, fOut (2 - r/h)^2 / r beyond.
-        const __m512d r = _mm512_mul_pd(r2, ir);
-        const __m512d t = _mm512_fnmadd_pd(r, invH, two);
-        const __m512d F = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(r, hh, _CMP_LT_OQ),
-                                               _mm512_mul_pd(_mm512_mul_pd(fOut, ir), _mm512_mul_pd(t, t)),
-                                               _mm512_fmadd_pd(fInBr, r, fInA));
-        const __m512d dvx = _mm512_sub_pd(vxi, ld(in.vx));
-        const __m512d dvy = _mm512_sub_pd(vyi, ld(in.vy));
-        const __m512d C = _mm512_mul_pd(F, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)));
-        const __m512d P = _mm512_mul_pd(F, _mm512_add_pd(pri, ld(in.pr)));
-        // 1/(r^2 + eta^2): estimate, two Newton steps z <- z + z (1 - d z).
-        const __m512d d = _mm512_add_pd(r2, eta2);
-        __m512d z = _mm512_rcp14_pd(d);
-        z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
-        z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
-        // V = F r^2/(r^2 + eta^2) (mu_i + mu_j)/(rho_i rho_j); Uniform: 2 mu_i/rho_i x 1/rho_j.
-        __m512d V;
-        if constexpr (Uniform)
-            V = _mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, _mm512_mul_pd(twoMuIri, ld(in.ir))));
-        else
-            V = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
-                              _mm512_fmadd_pd(mui, ld(in.ir), ld(in.muIr)));
-        __m512d wdvx = dvx, wdvy = dvy;
-        if constexpr (Walls) {
-            wdvx = _mm512_sub_pd(vvxi, ld(in.vvx));
-            wdvy = _mm512_sub_pd(vvyi, ld(in.vvy));
-        }
-        const __m512d tx = _mm512_fnmadd_pd(P, dx, _mm512_mul_pd(V, wdvx));
-        const __m512d ty = _mm512_fnmadd_pd(P, dy, _mm512_mul_pd(V, wdvy));
-        const __m512d mj = Uniform ? mi : ld(in.m);
-        __m512d six = _mm512_mul_pd(mj, tx), siy = _mm512_mul_pd(mj, ty);
-        __m512d sjx = Uniform ? six : _mm512_mul_pd(mi, tx), sjy = Uniform ? siy : _mm512_mul_pd(mi, ty);
-        if constexpr (Rep) {
-            const __m512d r0sq = _mm512_permutexvar_pd(ph, tabR);
-            const __mmask8 close = _mm512_mask_cmp_pd_mask(near, r2, r0sq, _CMP_LT_OQ);
-            if (close != 0) {
-                const __m512d ir2 = _mm512_mul_pd(ir, ir);
-                const __m512d s2 = _mm512_mul_pd(r0sq, ir2);
-                const __m512d s4 = _mm512_mul_pd(s2, s2);
-                const __m512d g = _mm512_mul_pd(_mm512_fmsub_pd(_mm512_mul_pd(s4, s4), s4, s4), ir2);
-                const __m512d gi = _mm512_mul_pd(_mm512_permutexvar_pd(ph, tabD), g);
-                const __m512d gj = _mm512_mul_pd(_mm512_permutexvar_pd(ph, tabDj), g);
-                six = _mm512_mask3_fmadd_pd(gi, dx, six, close);
-                siy = _mm512_mask3_fmadd_pd(gi, dy, siy, close);
-                sjx = _mm512_mask3_fmadd_pd(gj, dx, sjx, close);
-                sjy = _mm512_mask3_fmadd_pd(gj, dy, sjy, close);
+            __m512i ph = _mm512_setzero_si512();
+            __mmask8 store = near;  // lanes whose j receives its share (not walls)
+            if constexpr (Rep || Walls)
+                ph = bl.loadPhase(phases);
+            if constexpr (Walls) {
+                store = _mm512_mask_cmpneq_epi64_mask(near, ph, wallPhase);
+                if (iWall) near = store;
+                if (near == 0) continue;
             }
+            // Lanes off `near` compute garbage (even 1/0) that no sum or store ever takes.
+            const __m512d r2 = r2raw;
+            const __m512d ir = neighbor::rsqrtRefined(r2);  // 1/r
+            // F = fInA + fInB r/h for r < h, fOut (2 - r/h)^2 / r beyond.
+            const __m512d r = _mm512_mul_pd(r2, ir);
+            const __m512d t = _mm512_fnmadd_pd(r, invH, two);
+            const __m512d F = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(r, hh, _CMP_LT_OQ),
+                                                   _mm512_mul_pd(_mm512_mul_pd(fOut, ir), _mm512_mul_pd(t, t)),
+                                                   _mm512_fmadd_pd(fInBr, r, fInA));
+            const __m512d dvx = _mm512_sub_pd(vxi, ld(vxs));
+            const __m512d dvy = _mm512_sub_pd(vyi, ld(vys));
+            const __m512d C = _mm512_mul_pd(F, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)));
+            const __m512d P = _mm512_mul_pd(F, _mm512_add_pd(pri, ld(prs)));
+            // 1/(r^2 + eta^2): estimate, two Newton steps z <- z + z (1 - d z).
+            const __m512d d = _mm512_add_pd(r2, eta2);
+            __m512d z = _mm512_rcp14_pd(d);
+            z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
+            z = _mm512_fmadd_pd(z, _mm512_fnmadd_pd(d, z, one), z);
+            // V = F r^2/(r^2 + eta^2) (mu_i + mu_j)/(rho_i rho_j); Uniform: 2 mu_i/rho_i x 1/rho_j.
+            __m512d V;
+            if constexpr (Uniform)
+                V = _mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, _mm512_mul_pd(twoMuIri, ld(irs))));
+            else
+                V = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
+                                  _mm512_fmadd_pd(mui, ld(irs), ld(muIrs)));
+            __m512d wdvx = dvx, wdvy = dvy;
+            if constexpr (Walls) {
+                wdvx = _mm512_sub_pd(vvxi, ld(vvxs));
+                wdvy = _mm512_sub_pd(vvyi, ld(vvys));
+            }
+            const __m512d tx = _mm512_fnmadd_pd(P, dx, _mm512_mul_pd(V, wdvx));
+            const __m512d ty = _mm512_fnmadd_pd(P, dy, _mm512_mul_pd(V, wdvy));
+            const __m512d mj = Uniform ? mi : ld(ms);
+            __m512d six = _mm512_mul_pd(mj, tx), siy = _mm512_mul_pd(mj, ty);
+            __m512d sjx = Uniform ? six : _mm512_mul_pd(mi, tx), sjy = Uniform ? siy : _mm512_mul_pd(mi, ty);
+            if constexpr (Rep) {
+                const __m512d r0sq = _mm512_permutexvar_pd(ph, tabR);
+                const __mmask8 close = _mm512_mask_cmp_pd_mask(near, r2, r0sq, _CMP_LT_OQ);
+                if (close != 0) {
+                    const __m512d ir2 = _mm512_mul_pd(ir, ir);
+                    const __m512d s2 = _mm512_mul_pd(r0sq, ir2);
+                    const __m512d s4 = _mm512_mul_pd(s2, s2);
+                    const __m512d g = _mm512_mul_pd(_mm512_fmsub_pd(_mm512_mul_pd(s4, s4), s4, s4), ir2);
+                    const __m512d gi = _mm512_mul_pd(_mm512_permutexvar_pd(ph, tabD), g);
+                    const __m512d gj = _mm512_mul_pd(_mm512_permutexvar_pd(ph, tabDj), g);
+                    six = _mm512_mask3_fmadd_pd(gi, dx, six, close);
+                    siy = _mm512_mask3_fmadd_pd(gi, dy, siy, close);
+                    sjx = _mm512_mask3_fmadd_pd(gj, dx, sjx, close);
+                    sjy = _mm512_mask3_fmadd_pd(gj, dy, sjy, close);
+                }
+            }
+            const __m512d mC = _mm512_mul_pd(mi, C);  // j's share; i's too when Uniform
+            sr = Uniform ? _mm512_mask_add_pd(sr, near, sr, mC) : _mm512_mask3_fmadd_pd(mj, C, sr, near);
+            sx = _mm512_mask_add_pd(sx, near, sx, six);
+            sy = _mm512_mask_add_pd(sy, near, sy, siy);
+            // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
+            auto addTo = [&](Real* p, __m512d c) { bl.store(p, _mm512_add_pd(bl.load(p, store), c), store); };
+            auto subFrom = [&](Real* p, __m512d c) { bl.store(p, _mm512_sub_pd(bl.load(p, store), c), store); };
+            addTo(drhoOut, mC);
+            subFrom(axOut, sjx);
+            subFrom(ayOut, sjy);
         }
-        const __m512d mC = _mm512_mul_pd(mi, C);  // j's share; i's too when Uniform
-        sr = Uniform ? _mm512_mask_add_pd(sr, near, sr, mC) : _mm512_mask3_fmadd_pd(mj, C, sr, near);
-        sx = _mm512_mask_add_pd(sx, near, sx, six);
-        sy = _mm512_mask_add_pd(sy, near, sy, siy);
-        // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
-        auto addTo = [&](Real* p, __m512d c) { bl.store(p, _mm512_add_pd(bl.load(p, store), c), store); };
-        auto subFrom = [&](Real* p, __m512d c) { bl.store(p, _mm512_sub_pd(bl.load(p, store), c), store); };
-        addTo(in.drho, mC);
-        subFrom(in.ax, sjx);
-        subFrom(in.ay, sjy);
+        // i's own sums go to their own arrays (no read of what other particles just stored).
+        run.ownDrho[i] = iWall ? 0.0 : _mm512_reduce_add_pd(sr);
+        run.ownAx[i] = iWall ? 0.0 : _mm512_reduce_add_pd(sx);
+        run.ownAy[i] = iWall ? 0.0 : _mm512_reduce_add_pd(sy);
     }
-    drho = _mm512_reduce_add_pd(sr);
-    ax = _mm512_reduce_add_pd(sx);
-    ay = _mm512_reduce_add_pd(sy);
 }
 
 /// The compiled variants, indexed by a particle's flags (FluidForces::kWrap | kRep | kWalls |
 /// kUniform); Uniform is only ever set without Rep and Walls.
-using PairKernel = void (*)(const PairInputs&, const PairI&, const neighbor::StripList::Batch*, std::uint32_t, Real&,
-                            Real&, Real&);
+using PairKernel = void (*)(const PairInputs&, const PairRun&);
 template <std::size_t F>
 constexpr PairKernel variant() {
     constexpr bool wrap = F & 1, rep = F & 2, walls = F & 4;
@@ -410,27 +449,38 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
             const Real r0 = rep[a][b].strength > 0 ? rep[a][b].r0 : rep[b][a].r0;
             repRows[a].r0sq[b] = r0 * r0;
         }
-    auto particle = [&](std::size_t i) {
-        const auto a = static_cast<std::size_t>(ps.phase[i]);
-        const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], vvx_[i], vvy_[i], ps.mass[i], pOverRho2_[i], invRho_[i],
-                       params_.phases.mu[a], ps.phase[i] == kWall, &repRows[a]};
-        const std::uint8_t f = pairFlags_[i];
-        const auto* bt = list.batches(i);
-        const std::uint32_t nb = list.batchCount(i);
-        Real drho = 0, ax = 0, ay = 0;
+    // Particles [i0, i1) of one block: runs of one phase and one variant go to one call of the
+    // vector loop; the scalar loop takes them one by one.
+    const std::int32_t* phase = ps.phase.data();
+    auto block = [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1;) {
+            const std::uint8_t f = pairFlags_[i];
+            std::size_t e = i + 1;
+            while (e < i1 && pairFlags_[e] == f && phase[e] == phase[i]) ++e;
+            const auto a = static_cast<std::size_t>(phase[i]);
+            const bool wall = phase[i] == kWall;
 #if defined(__AVX512F__)
-        static_assert(kWrap == 1 && kRep == 2 && kWalls == 4 && kUniform == 8, "kAvx512Variants' index");
-        if (!scalar) kAvx512Variants[f](in, pi, bt, nb, drho, ax, ay);
-        else
+            static_assert(kWrap == 1 && kRep == 2 && kWalls == 4 && kUniform == 8, "kAvx512Variants' index");
+            if (!scalar) {
+                const PairRun run{i,         e,          list.batches(i),   list.batchStarts(), &repRows[a],
+                                  params_.phases.mu[a], wall, ownDrho_.data(), ownAx_.data(),      ownAy_.data()};
+                kAvx512Variants[f](in, run);
+                i = e;
+                continue;
+            }
 #endif
-        {
-            if (f & kWrap) pairHalfScalar<true>(in, pi, bt, nb, drho, ax, ay);
-            else pairHalfScalar<false>(in, pi, bt, nb, drho, ax, ay);
+            for (; i < e; ++i) {
+                const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], vvx_[i], vvy_[i], ps.mass[i], pOverRho2_[i],
+                               invRho_[i], params_.phases.mu[a], wall, &repRows[a]};
+                Real drho = 0, ax = 0, ay = 0;
+                if (f & kWrap) pairHalfScalar<true>(in, pi, list.batches(i), list.batchCount(i), drho, ax, ay);
+                else pairHalfScalar<false>(in, pi, list.batches(i), list.batchCount(i), drho, ax, ay);
+                // i's own sums go to their own arrays (no read of what other particles just stored).
+                ownDrho_[i] = wall ? 0.0 : drho;
+                ownAx_[i] = wall ? 0.0 : ax;
+                ownAy_[i] = wall ? 0.0 : ay;
+            }
         }
-        // i's own sums go to their own arrays (no read of what other particles just stored).
-        ownDrho_[i] = pi.wall ? 0.0 : drho;
-        ownAx_[i] = pi.wall ? 0.0 : ax;
-        ownAy_[i] = pi.wall ? 0.0 : ay;
     };
     // Blocks of strips: even ones at the same time (each writes only itself and the next
     // block), then odd ones; inside a block, particles in index order. The order every sum
@@ -456,7 +506,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                 const std::size_t owner = (2 * before + work[b]) * nt / (2 * total);
                 before += work[b];
                 if (owner != t) continue;
-                for (std::size_t i = list.blockBegin(b); i < list.blockBegin(b + 1); ++i) particle(i);
+                block(list.blockBegin(b), list.blockBegin(b + 1));
             }
 #pragma omp barrier
         }
