@@ -34,6 +34,37 @@ void kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift) {
 }
 }  // namespace
 
+bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen) {
+    const std::size_t n = ps.size();
+    const auto wall = static_cast<std::int32_t>(Phase::Wall);
+    const Real* __restrict x = ps.x.data();
+    const Real* __restrict y = ps.y.data();
+    Real* __restrict vx = ps.vx.data();
+    Real* __restrict vy = ps.vy.data();
+    Real* __restrict rho = ps.rho.data();
+    const Real* __restrict ax = ps.ax.data();
+    const Real* __restrict ay = ps.ay.data();
+    const Real* __restrict drho = ps.drho.data();
+    const std::int32_t* __restrict phase = ps.phase.data();
+    const StateScreen sc = screen;
+    Real sum = 0;
+    int outside = 0;
+#pragma omp parallel for simd schedule(static) reduction(+ : sum, outside) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {
+        const Real k = phase[i] == wall ? 0.0 : dt;
+        const Real u = vx[i] + k * ax[i], w = vy[i] + k * ay[i], r = rho[i] + k * drho[i];
+        vx[i] = u;
+        vy[i] = w;
+        rho[i] = r;
+        // z - z is 0 for finite z and NaN for NaN or Inf, so the sum is NaN if any value is.
+        sum += (x[i] - x[i]) + (y[i] - y[i]) + (u - u) + (w - w) + (ax[i] - ax[i]) + (ay[i] - ay[i]);
+        const auto ph = static_cast<std::size_t>(phase[i]);
+        outside += !(y[i] >= sc.ylo && y[i] <= sc.yhi && x[i] >= sc.xlo && x[i] < sc.xhi && r >= sc.rhoLo[ph] &&
+                     r <= sc.rhoHi[ph]);
+    }
+    return sum == 0 && outside == 0;
+}
+
 void kick(ParticleSet& ps, Real dt) { kickDriftLoop<false>(ps, Box{}, dt, 0.0); }
 
 void kickDrift(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift) {

@@ -5,6 +5,8 @@
 ///                                                                         walls move at their
 ///                                                                         prescribed velocity)
 ///   forces at x^{n+1}, then v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}, likewise rho.
+#include <array>
+
 #include "core/box.hpp"
 #include "core/particles.hpp"
 
@@ -12,6 +14,16 @@ namespace rbcsph::integrate {
 
 /// v += dt a and rho += dt drho for every non-wall particle.
 void kick(ParticleSet& ps, Real dt);
+/// What a quick screen of the state accepts (Simulation's guards give the bounds, and run their
+/// exact checks when the screen fails): x and y inside [xlo, xhi) x [ylo, yhi], rho within
+/// [rhoLo, rhoHi] of the particle's phase, and x, y, v, a finite.
+struct StateScreen {
+    Real xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+    std::array<Real, kPhaseCount> rhoLo{}, rhoHi{};
+};
+/// kick(dt), then screen every particle in the same pass (no second sweep over the arrays):
+/// true if all pass.
+bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen);
 /// kick(dtKick), then x += dtDrift v for every particle with x wrapped into the periodic box,
 /// in one pass.
 void kickDrift(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift);

@@ -49,12 +49,28 @@ void Simulation::step() {
             rebuildNeighbours();
     }
     computeForces();
+    bool screened = false;
     {
+        // The second kick screens the state it leaves in the same pass; only when something
+        // fails the screen do the guards' exact checks run (and name the particle).
         ScopedTimer t(timers_, tIntegrate_);
-        integrate::kick(ps_, 0.5 * dt);
+        screened = integrate::kickAndScreen(ps_, 0.5 * dt, guardScreen());
     }
     ScopedTimer t(timers_, tGuards_);
-    checkGuards();
+    if (!screened) checkGuards();
+}
+
+integrate::StateScreen Simulation::guardScreen() const {
+    const Box& b = params_.box;
+    integrate::StateScreen s{b.xlo, b.xhi, b.ylo, b.yhi, {}, {}};
+    for (std::size_t a = 0; a < kPhaseCount; ++a) {
+        // Slightly inside the exact band, so that the screen never passes what the exact
+        // check would refuse (the exact check has the last word).
+        const Real rho0 = params_.fluid.phases.rho0[a];
+        s.rhoLo[a] = rho0 * (1.0 - params_.densityBand) * (1.0 + 1e-12);
+        s.rhoHi[a] = rho0 * (1.0 + params_.densityBand) * (1.0 - 1e-12);
+    }
+    return s;
 }
 
 void Simulation::restoreNeighbours(const std::vector<Real>& x0, const std::vector<Real>& y0) {
@@ -119,9 +135,10 @@ void Simulation::checkGuards() const {
         const bool band = std::fabs(ps_.rho[i] / rho0 - 1.0) <= params_.densityBand;
         return !finite ? 1 : !inside ? 2 : !band ? 3 : 0;
     };
-    // Fast pass (vectorised, no branches): is anything wrong at all? A NaN or Inf anywhere
-    // makes the sum below NaN; then the exact checks find the first offender.
+    // Fast pass (vectorised, no branches): is anything wrong at all? The same screen as the
+    // step's second kick applies, on the state as it is.
     {
+        const integrate::StateScreen sc = guardScreen();
         const Real* __restrict x = ps_.x.data();
         const Real* __restrict y = ps_.y.data();
         const Real* __restrict vx = ps_.vx.data();
@@ -130,14 +147,6 @@ void Simulation::checkGuards() const {
         const Real* __restrict ax = ps_.ax.data();
         const Real* __restrict ay = ps_.ay.data();
         const std::int32_t* __restrict phase = ps_.phase.data();
-        std::array<Real, kPhaseCount> lo{}, hi{};
-        for (std::size_t a = 0; a < kPhaseCount; ++a) {
-            // Slightly inside the exact band, so that the fast pass never passes what the exact
-            // check would refuse (the exact check has the last word).
-            const Real rho0 = params_.fluid.phases.rho0[a];
-            lo[a] = rho0 * (1.0 - params_.densityBand) * (1.0 + 1e-12);
-            hi[a] = rho0 * (1.0 + params_.densityBand) * (1.0 - 1e-12);
-        }
         Real sum = 0;
         int outside = 0;
 #pragma omp parallel for simd schedule(static) reduction(+ : sum, outside) if (n >= kParallelMinParticles)
@@ -145,8 +154,8 @@ void Simulation::checkGuards() const {
             // x - x is 0 for finite x and NaN for NaN or Inf.
             sum += (x[i] - x[i]) + (y[i] - y[i]) + (vx[i] - vx[i]) + (vy[i] - vy[i]) + (ax[i] - ax[i]) + (ay[i] - ay[i]);
             const auto ph = static_cast<std::size_t>(phase[i]);
-            outside += !(y[i] >= b.ylo && y[i] <= b.yhi && x[i] >= b.xlo && x[i] < b.xhi && rho[i] >= lo[ph] &&
-                         rho[i] <= hi[ph]);
+            outside += !(y[i] >= sc.ylo && y[i] <= sc.yhi && x[i] >= sc.xlo && x[i] < sc.xhi && rho[i] >= sc.rhoLo[ph] &&
+                         rho[i] <= sc.rhoHi[ph]);
         }
         if (sum == 0 && outside == 0) return;
     }

@@ -12,6 +12,7 @@
 #include "core/force_term.hpp"
 #include "core/particles.hpp"
 #include "boundary/wall_adami2012.hpp"
+#include "integrate/kick_drift.hpp"
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
@@ -75,6 +76,8 @@ public:
     /// unphysical: NaN/Inf, a particle outside the box (along y, or along x after a jump
     /// longer than the box), density outside its band.
     void checkGuards() const;
+    /// The bounds of the guards' quick screen (box, density band per phase).
+    integrate::StateScreen guardScreen() const;
 
 private:
     void computeForces();

@@ -195,10 +195,12 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
             const __m512d F = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(r, hh, _CMP_LT_OQ),
                                                    _mm512_mul_pd(_mm512_mul_pd(fOut, ir), _mm512_mul_pd(t, t)),
                                                    _mm512_fmadd_pd(fInBr, r, fInA));
+            // Uniform: m_i F, so that C, P, V and T below come out multiplied by the mass.
+            const __m512d Fm = Uniform ? _mm512_mul_pd(mi, F) : F;
             const __m512d dvx = _mm512_sub_pd(vxi, ld(vxs));
             const __m512d dvy = _mm512_sub_pd(vyi, ld(vys));
-            const __m512d C = _mm512_mul_pd(F, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)));
-            const __m512d P = _mm512_mul_pd(F, _mm512_add_pd(pri, ld(prs)));
+            const __m512d C = _mm512_mul_pd(Fm, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)));
+            const __m512d P = _mm512_mul_pd(Fm, _mm512_add_pd(pri, ld(prs)));
             // 1/(r^2 + eta^2): estimate, two Newton steps z <- z + z (1 - d z).
             const __m512d d = _mm512_add_pd(r2, eta2);
             __m512d z = _mm512_rcp14_pd(d);
@@ -207,7 +209,7 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
             // V = F r^2/(r^2 + eta^2) (mu_i + mu_j)/(rho_i rho_j); Uniform: 2 mu_i/rho_i x 1/rho_j.
             __m512d V;
             if constexpr (Uniform)
-                V = _mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, _mm512_mul_pd(twoMuIri, ld(irs))));
+                V = _mm512_mul_pd(_mm512_mul_pd(Fm, r2), _mm512_mul_pd(z, _mm512_mul_pd(twoMuIri, ld(irs))));
             else
                 V = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
                                   _mm512_fmadd_pd(mui, ld(irs), ld(muIrs)));
@@ -218,9 +220,10 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
             }
             const __m512d tx = _mm512_fnmadd_pd(P, dx, _mm512_mul_pd(V, wdvx));
             const __m512d ty = _mm512_fnmadd_pd(P, dy, _mm512_mul_pd(V, wdvy));
+            // i's share m_j T, j's share m_i T (the same when Uniform: T already holds m).
             const __m512d mj = Uniform ? mi : ld(ms);
-            __m512d six = _mm512_mul_pd(mj, tx), siy = _mm512_mul_pd(mj, ty);
-            __m512d sjx = Uniform ? six : _mm512_mul_pd(mi, tx), sjy = Uniform ? siy : _mm512_mul_pd(mi, ty);
+            __m512d six = Uniform ? tx : _mm512_mul_pd(mj, tx), siy = Uniform ? ty : _mm512_mul_pd(mj, ty);
+            __m512d sjx = Uniform ? tx : _mm512_mul_pd(mi, tx), sjy = Uniform ? ty : _mm512_mul_pd(mi, ty);
             if constexpr (Rep) {
                 const __m512d r0sq = _mm512_permutexvar_pd(ph, tabR);
                 const __mmask8 close = _mm512_mask_cmp_pd_mask(near, r2, r0sq, _CMP_LT_OQ);
@@ -237,7 +240,7 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
                     sjy = _mm512_mask3_fmadd_pd(gj, dy, sjy, close);
                 }
             }
-            const __m512d mC = _mm512_mul_pd(mi, C);  // j's share; i's too when Uniform
+            const __m512d mC = Uniform ? C : _mm512_mul_pd(mi, C);  // j's share; i's too when Uniform
             sr = Uniform ? _mm512_mask_add_pd(sr, near, sr, mC) : _mm512_mask3_fmadd_pd(mj, C, sr, near);
             sx = _mm512_mask_add_pd(sx, near, sx, six);
             sy = _mm512_mask_add_pd(sy, near, sy, siy);
