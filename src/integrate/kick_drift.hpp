@@ -12,8 +12,6 @@
 
 namespace rbcsph::integrate {
 
-/// v += dt a and rho += dt drho for every non-wall particle.
-void kick(ParticleSet& ps, Real dt);
 /// What a quick screen of the state accepts (Simulation's guards give the bounds, and run their
 /// exact checks when the screen fails): x and y inside [xlo, xhi) x [ylo, yhi], rho within
 /// [rhoLo, rhoHi] of the particle's phase, and x, y, v, a finite.
@@ -21,11 +19,15 @@ struct StateScreen {
     Real xlo = 0, xhi = 0, ylo = 0, yhi = 0;
     std::array<Real, kPhaseCount> rhoLo{}, rhoHi{};
 };
-/// kick(dt), then screen every particle in the same pass (no second sweep over the arrays):
-/// true if all pass.
+/// The kick: v += dt a and rho += dt drho for every non-wall particle; then screen every
+/// particle in the same pass (no second sweep over the arrays): true if all pass.
 bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen);
-/// kick(dtKick), then x += dtDrift v for every particle with x wrapped into the periodic box,
-/// in one pass.
-void kickDrift(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift);
+/// The kick (dtKick), then x += dtDrift v for every particle with x wrapped into the periodic box,
+/// in one pass. Returns the largest squared displacement |r - r0|^2 (minimum image along x)
+/// from the positions (x0, y0) (a neighbour list's build positions, one per particle), or 0
+/// when x0 is null: the list's rebuild test without a second sweep. A NaN displacement does
+/// not count (the guards catch it).
+Real kickDrift(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, const Real* x0 = nullptr,
+               const Real* y0 = nullptr);
 
 }  // namespace rbcsph::integrate

@@ -144,7 +144,6 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
 bool StripList::needsRebuild(const std::vector<Real>& x, const std::vector<Real>& y) const {
     const std::size_t n = x.size();
     if (n != x0_.size() || n == 0) return true;
-    const Real lim2 = 0.25 * skin_ * skin_;
     const Real lx = box_.lx(), invLx = 1.0 / lx;
     Real worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kParallelMinParticles)
@@ -154,7 +153,7 @@ bool StripList::needsRebuild(const std::vector<Real>& x, const std::vector<Real>
         const Real dy = y[i] - y0_[i];
         worst = std::max(worst, dx * dx + dy * dy);
     }
-    return !(worst <= lim2);
+    return needsRebuild(worst, n);
 }
 
 std::size_t StripList::candidateCount() const {

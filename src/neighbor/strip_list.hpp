@@ -53,6 +53,11 @@ public:
     /// True if some particle moved more than skin/2 since the build (or nothing was built, or
     /// the particle count changed).
     bool needsRebuild(const std::vector<Real>& x, const std::vector<Real>& y) const;
+    /// The same test from the largest squared displacement since the build, measured by the
+    /// caller (integrate::kickDrift measures it while it moves the particles) for n particles.
+    bool needsRebuild(Real maxDisplacement2, std::size_t n) const noexcept {
+        return n != x0_.size() || n == 0 || !(maxDisplacement2 <= 0.25 * skin_ * skin_);
+    }
 
     Real cutoff() const noexcept { return cutoff_; }
     Real skin() const noexcept { return skin_; }

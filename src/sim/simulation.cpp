@@ -36,15 +36,19 @@ void Simulation::initialise() {
 
 void Simulation::step() {
     const Real dt = params_.dt;
+    // The drift measures how far the particles moved since the list's build as it moves them.
+    const bool listFits = list_.builtX().size() == ps_.size();
+    Real moved2 = 0;
     {
         ScopedTimer t(timers_, tIntegrate_);
-        integrate::kickDrift(ps_, params_.box, 0.5 * dt, dt);
+        moved2 = integrate::kickDrift(ps_, params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
+                                      listFits ? list_.builtY().data() : nullptr);
     }
     time_ += dt;
     ++step_;
     {
         ScopedTimer t(timers_, tNeighbours_);
-        if (rebuildRequested_ || list_.needsRebuild(ps_.x, ps_.y) ||
+        if (rebuildRequested_ || list_.needsRebuild(moved2, ps_.size()) ||
             (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0))
             rebuildNeighbours();
     }
