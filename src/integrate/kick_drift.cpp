@@ -60,9 +60,9 @@ bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen) {
     const Real* __restrict drho = ps.drho.data();
     const std::int32_t* __restrict phase = ps.phase.data();
     const StateScreen sc = screen;
-    Real sum = 0;
-    int outside = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : sum, outside) if (n >= kParallelMinParticles)
+    // One reduction (a Real): 0 if every particle passes, > 0 or NaN otherwise.
+    Real bad = 0;
+#pragma omp parallel for simd schedule(static) reduction(+ : bad) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const Real k = phase[i] == wall ? 0.0 : dt;
         const Real u = vx[i] + k * ax[i], w = vy[i] + k * ay[i], r = rho[i] + k * drho[i];
@@ -70,12 +70,10 @@ bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen) {
         vy[i] = w;
         rho[i] = r;
         // z - z is 0 for finite z and NaN for NaN or Inf, so the sum is NaN if any value is.
-        sum += (x[i] - x[i]) + (y[i] - y[i]) + (u - u) + (w - w) + (ax[i] - ax[i]) + (ay[i] - ay[i]);
-        const auto ph = static_cast<std::size_t>(phase[i]);
-        outside += !(y[i] >= sc.ylo && y[i] <= sc.yhi && x[i] >= sc.xlo && x[i] < sc.xhi && r >= sc.rhoLo[ph] &&
-                     r <= sc.rhoHi[ph]);
+        bad += (x[i] - x[i]) + (y[i] - y[i]) + (u - u) + (w - w) + (ax[i] - ax[i]) + (ay[i] - ay[i]) +
+               (sc.accepts(x[i], y[i], r, phase[i]) ? 0.0 : 1.0);
     }
-    return sum == 0 && outside == 0;
+    return bad == 0;
 }
 
 Real kickDrift(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, const Real* x0, const Real* y0) {

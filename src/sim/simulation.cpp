@@ -151,17 +151,15 @@ void Simulation::checkGuards() const {
         const Real* __restrict ax = ps_.ax.data();
         const Real* __restrict ay = ps_.ay.data();
         const std::int32_t* __restrict phase = ps_.phase.data();
-        Real sum = 0;
-        int outside = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : sum, outside) if (n >= kParallelMinParticles)
+        // One reduction (a Real): 0 if every particle passes, > 0 or NaN otherwise.
+        Real bad = 0;
+#pragma omp parallel for simd schedule(static) reduction(+ : bad) if (n >= kParallelMinParticles)
         for (std::size_t i = 0; i < n; ++i) {
             // x - x is 0 for finite x and NaN for NaN or Inf.
-            sum += (x[i] - x[i]) + (y[i] - y[i]) + (vx[i] - vx[i]) + (vy[i] - vy[i]) + (ax[i] - ax[i]) + (ay[i] - ay[i]);
-            const auto ph = static_cast<std::size_t>(phase[i]);
-            outside += !(y[i] >= sc.ylo && y[i] <= sc.yhi && x[i] >= sc.xlo && x[i] < sc.xhi && rho[i] >= sc.rhoLo[ph] &&
-                         rho[i] <= sc.rhoHi[ph]);
+            bad += (x[i] - x[i]) + (y[i] - y[i]) + (vx[i] - vx[i]) + (vy[i] - vy[i]) + (ax[i] - ax[i]) +
+                   (ay[i] - ay[i]) + (sc.accepts(x[i], y[i], rho[i], phase[i]) ? 0.0 : 1.0);
         }
-        if (sum == 0 && outside == 0) return;
+        if (bad == 0) return;
     }
     // First offending particle (smallest index) for a deterministic message.
     std::size_t i = 0;
