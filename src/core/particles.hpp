@@ -26,6 +26,13 @@ constexpr std::string_view phaseName(Phase p) noexcept {
     return "?";
 }
 constexpr bool isFluid(Phase p) noexcept { return p != Phase::Wall; }
+/// table[phase] by selects rather than an indexed load, so that loops over particles that
+/// look up a per-phase constant vectorise (GCC does not gather from a small local table).
+inline Real byPhase(const std::array<Real, kPhaseCount>& table, std::int32_t phase) noexcept {
+    Real v = table[0];
+    for (std::size_t a = 1; a < kPhaseCount; ++a) v = phase == static_cast<std::int32_t>(a) ? table[a] : v;
+    return v;
+}
 
 /// One particle, for building a set.
 struct ParticleInit {

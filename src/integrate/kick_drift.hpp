@@ -19,15 +19,10 @@ struct StateScreen {
     Real xlo = 0, xhi = 0, ylo = 0, yhi = 0;
     std::array<Real, kPhaseCount> rhoLo{}, rhoHi{};
     /// (x, y) inside and rho within the band of phase ph. Branch-free and without indexed
-    /// loads (the band by selects), so that the loops calling it vectorise.
+    /// loads (`byPhase`), so that the loops calling it vectorise.
     bool accepts(Real x, Real y, Real rho, std::int32_t ph) const noexcept {
-        Real lo = rhoLo[0], hi = rhoHi[0];
-        for (std::size_t a = 1; a < kPhaseCount; ++a) {
-            const bool m = ph == static_cast<std::int32_t>(a);
-            lo = m ? rhoLo[a] : lo;
-            hi = m ? rhoHi[a] : hi;
-        }
-        return (y >= ylo) & (y <= yhi) & (x >= xlo) & (x < xhi) & (rho >= lo) & (rho <= hi);
+        return (y >= ylo) & (y <= yhi) & (x >= xlo) & (x < xhi) & (rho >= byPhase(rhoLo, ph)) &
+               (rho <= byPhase(rhoHi, ph));
     }
 };
 /// The kick: v += dt a and rho += dt drho for every non-wall particle; then screen every

@@ -28,11 +28,14 @@ struct Eos {
     Real background = 0.0;  ///< background pressure p_b (Pa)
 
     /// Pressure (Pa) from density (kg/m^3) and the phase's reference density rho0 (kg/m^3).
+    /// Both laws are evaluated and one selected (no branch), so that loops over particles
+    /// vectorise.
     Real pressure(Real rho, Real rho0) const noexcept {
-        if (kind == EosKind::Linear) return c * c * (rho - rho0) + background;
+        const Real linear = c * c * (rho - rho0) + background;
         const Real s = rho / rho0;
         const Real s2 = s * s, s3 = s2 * s;
-        return rho0 * c * c / 7.0 * (s3 * s3 * s - 1.0) + background;
+        const Real tait = rho0 * c * c / 7.0 * (s3 * s3 * s - 1.0) + background;
+        return kind == EosKind::Linear ? linear : tait;
     }
     /// Inverse: density (kg/m^3) from pressure (Pa), used for wall particles (Adami 2012).
     Real density(Real p, Real rho0) const noexcept {

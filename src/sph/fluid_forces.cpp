@@ -290,9 +290,9 @@ void FluidForces::computePressure(ParticleSet& ps) const {
     const Real* __restrict rho = ps.rho.data();
     const std::int32_t* __restrict phase = ps.phase.data();
     Real* __restrict p = ps.p.data();
-#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) firstprivate(eos, rho0) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
-        const Real pi = eos.pressure(rho[i], rho0[static_cast<std::size_t>(phase[i])]);
+        const Real pi = eos.pressure(rho[i], byPhase(rho0, phase[i]));
         p[i] = phase[i] == kWall ? p[i] : pi;
     }
 }
