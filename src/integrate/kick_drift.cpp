@@ -62,7 +62,7 @@ bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen) {
     const StateScreen sc = screen;
     // One reduction (a Real): 0 if every particle passes, > 0 or NaN otherwise.
     Real bad = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : bad) if (n >= kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) reduction(+ : bad) firstprivate(sc) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const Real k = phase[i] == wall ? 0.0 : dt;
         const Real u = vx[i] + k * ax[i], w = vy[i] + k * ay[i], r = rho[i] + k * drho[i];
@@ -71,7 +71,7 @@ bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen) {
         rho[i] = r;
         // z - z is 0 for finite z and NaN for NaN or Inf, so the sum is NaN if any value is.
         bad += (x[i] - x[i]) + (y[i] - y[i]) + (u - u) + (w - w) + (ax[i] - ax[i]) + (ay[i] - ay[i]) +
-               (sc.accepts(x[i], y[i], r, phase[i]) ? 0.0 : 1.0);
+               sc.rejects(x[i], y[i], r, phase[i]);
     }
     return bad == 0;
 }

@@ -18,11 +18,12 @@ namespace rbcsph::integrate {
 struct StateScreen {
     Real xlo = 0, xhi = 0, ylo = 0, yhi = 0;
     std::array<Real, kPhaseCount> rhoLo{}, rhoHi{};
-    /// (x, y) inside and rho within the band of phase ph. Branch-free and without indexed
-    /// loads (`byPhase`), so that the loops calling it vectorise.
-    bool accepts(Real x, Real y, Real rho, std::int32_t ph) const noexcept {
-        return (y >= ylo) & (y <= yhi) & (x >= xlo) & (x < xhi) & (rho >= byPhase(rhoLo, ph)) &
-               (rho <= byPhase(rhoHi, ph));
+    /// 0 if (x, y) is inside and rho within the band of phase ph, > 0 if not. A sum of
+    /// separate selects without indexed loads (`byPhase`): GCC 12 vectorises the loops calling
+    /// it in this form, not with one chain of ands.
+    Real rejects(Real x, Real y, Real rho, std::int32_t ph) const noexcept {
+        return ((y >= ylo) & (y <= yhi) & (x >= xlo) & (x < xhi) ? 0.0 : 1.0) + (rho >= byPhase(rhoLo, ph) ? 0.0 : 1.0) +
+               (rho <= byPhase(rhoHi, ph) ? 0.0 : 1.0);
     }
 };
 /// The kick: v += dt a and rho += dt drho for every non-wall particle; then screen every

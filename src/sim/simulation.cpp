@@ -153,11 +153,11 @@ void Simulation::checkGuards() const {
         const std::int32_t* __restrict phase = ps_.phase.data();
         // One reduction (a Real): 0 if every particle passes, > 0 or NaN otherwise.
         Real bad = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : bad) if (n >= kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) reduction(+ : bad) firstprivate(sc) if (n >= kParallelMinParticles)
         for (std::size_t i = 0; i < n; ++i) {
             // x - x is 0 for finite x and NaN for NaN or Inf.
             bad += (x[i] - x[i]) + (y[i] - y[i]) + (vx[i] - vx[i]) + (vy[i] - vy[i]) + (ax[i] - ax[i]) +
-                   (ay[i] - ay[i]) + (sc.accepts(x[i], y[i], rho[i], phase[i]) ? 0.0 : 1.0);
+                   (ay[i] - ay[i]) + sc.rejects(x[i], y[i], rho[i], phase[i]);
         }
         if (bad == 0) return;
     }
