@@ -204,7 +204,8 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
     ASSERT_EQ(run(with({"run", kCases + "poiseuille_capillary.toml", "--out", twoAgain.string(), "--threads", "2"}, args),
                   twoAgain.string() + ".log"),
               0);
-    // Each particle sums its own neighbours in a fixed order, so the bound is 0 ulp.
+    // Every sum is made in an order fixed by the neighbour list (blocks of strips in two
+    // colours, particles in index order within a block), not by the threads: the bound is 0 ulp.
     expectSameOutputs(one, two);
     expectSameOutputs(two, twoAgain);
 }

@@ -1,7 +1,9 @@
 // The step's guards (Simulation::checkGuards): each kind of unphysical state stops the run with
 // an InstabilityError naming the check, the step and the particle; a state just inside the
 // density band passes (the fast vectorised pass must hand borderline cases to the exact check,
-// never refuse or pass them itself).
+// never refuse or pass them itself). A step screens its state in the second kick's pass
+// (integrate::kickAndScreen) and runs the exact checks only when that screen fails: each kind
+// must stop a step too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -93,4 +95,39 @@ TEST(Guards, DensityOutsideItsBandTripsAndTheEdgeOfTheBandPasses) {
     s.particles().rho[i] = rho0 * (1.0 + 1.01 * band);
     const std::string msg = guardMessage(s);
     EXPECT_NE(msg.find("density outside its band"), std::string::npos) << msg;
+}
+
+TEST(Guards, EachKindStopsAStepThroughTheKicksScreen) {
+    auto stepMessage = [](sim::Simulation& s) -> std::string {
+        try {
+            s.step();
+        } catch (const InstabilityError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    {
+        auto s = smallChannel();
+        for (int k = 0; k < 5; ++k) EXPECT_EQ(stepMessage(s), "");
+    }
+    {
+        auto s = smallChannel();
+        s.particles().vx[middle(s)] = std::numeric_limits<Real>::quiet_NaN();
+        const std::string msg = stepMessage(s);
+        EXPECT_NE(msg.find("non-finite value"), std::string::npos) << msg;
+    }
+    {
+        // 1 nm beyond the top: less than half the skin, so the step keeps its list.
+        auto s = smallChannel();
+        s.particles().y[middle(s)] = s.params().box.yhi + 1e-9;
+        const std::string msg = stepMessage(s);
+        EXPECT_NE(msg.find("left the domain"), std::string::npos) << msg;
+    }
+    {
+        auto s = smallChannel();
+        const Real rho0 = s.params().fluid.phases.rho0[static_cast<std::size_t>(Phase::Plasma)];
+        s.particles().rho[middle(s)] = rho0 * (1.0 + 1.01 * s.params().densityBand);
+        const std::string msg = stepMessage(s);
+        EXPECT_NE(msg.find("density outside its band"), std::string::npos) << msg;
+    }
 }
