@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -27,7 +28,8 @@
 namespace {
 using namespace rbcsph;
 
-/// 16 lanes from up to two runs: lane k is lo + k (bit k of loMask) or hiBase + k (hiMask).
+/// 16 lanes from up to two runs: lane k is lo + k (bit k of loMask) or hiBase + k (hiMask);
+/// packed by StripList::packRuns<Batch16, 16>.
 struct Batch16 {
     std::uint32_t lo = 0;
     std::int32_t hiBase = 0;
@@ -56,36 +58,18 @@ struct Mixed {
         // The half list's runs (ranges clipped above i), packed 16 lanes at a time.
         const std::size_t np = ps.size();
         start.assign(np + 1, 0);
+        std::vector<neighbor::StripList::Range> runs;
         for (std::size_t i = 0; i < np; ++i) {
-            Batch16 cur;
-            std::uint32_t used = 0;
-            auto emit = [&] {
-                batches.push_back(cur);
-                lanes += used;
-                cur = Batch16{};
-                used = 0;
-            };
+            runs.clear();
             const auto* r = list.ranges(i);
-            for (std::uint32_t k = 0; k < list.rangeCount(i); ++k)
-                for (std::uint32_t j = std::max<std::uint32_t>(r[k].begin, static_cast<std::uint32_t>(i) + 1);
-                     j < r[k].end;) {
-                    const std::uint32_t take = std::min(r[k].end - j, 16 - used);
-                    const auto bits = static_cast<std::uint16_t>(((1u << take) - 1u) << used);
-                    if (cur.loMask == 0) {
-                        cur.lo = j;
-                        cur.loMask = bits;
-                    } else {
-                        cur.hiBase = static_cast<std::int32_t>(j) - static_cast<std::int32_t>(used);
-                        cur.hiMask = bits;
-                    }
-                    used += take;
-                    j += take;
-                    if (used == 16 || cur.hiMask != 0) emit();
-                }
-            if (used > 0) {
-                cur.hiBase = static_cast<std::int32_t>(cur.lo);
-                emit();
+            for (std::uint32_t k = 0; k < list.rangeCount(i); ++k) {
+                const std::uint32_t b0 = std::max<std::uint32_t>(r[k].begin, static_cast<std::uint32_t>(i) + 1);
+                if (b0 < r[k].end) runs.push_back({b0, r[k].end});
             }
+            neighbor::StripList::packRuns<Batch16, 16>(runs.data(), runs.size(), [&](const Batch16& bt) {
+                batches.push_back(bt);
+                lanes += std::popcount(static_cast<unsigned>(bt.loMask | bt.hiMask));
+            });
             start[i + 1] = static_cast<std::uint32_t>(batches.size());
         }
         for (auto* v : {&xf, &yf, &vxf, &vyf, &prf, &irf, &drf, &axf, &ayf}) v->resize(np);

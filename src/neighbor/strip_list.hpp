@@ -85,14 +85,18 @@ public:
     };
     /// Pack runs of consecutive indices, in order, into batches of 8 lanes of at most two runs
     /// each (a run that does not fit goes on in the next batch); emit(const Batch&) for each.
-    template <class Emit>
+    /// Other lane counts (Lanes, and a batch type B with the fields of Batch and masks wide
+    /// enough) for experiments (bench/bench_mixed_precision.cpp).
+    template <class B = Batch, std::uint32_t Lanes = 8, class Emit>
     static void packRuns(const Range* runs, std::size_t count, Emit&& emit) {
-        Batch cur;
+        using Mask = decltype(B::loMask);
+        static_assert(Lanes <= 8 * sizeof(Mask), "a lane mask too narrow for the lanes");
+        B cur;
         std::uint32_t used = 0;
         for (std::size_t k = 0; k < count; ++k)
             for (std::uint32_t j = runs[k].begin; j < runs[k].end;) {
-                const std::uint32_t take = std::min(runs[k].end - j, 8 - used);
-                const auto bits = static_cast<std::uint8_t>(((1u << take) - 1u) << used);
+                const std::uint32_t take = std::min(runs[k].end - j, Lanes - used);
+                const auto bits = static_cast<Mask>(((1u << take) - 1u) << used);
                 if (cur.loMask == 0) {
                     cur.lo = j;  // the first run starts at lane 0
                     cur.loMask = bits;
@@ -102,9 +106,9 @@ public:
                 }
                 used += take;
                 j += take;
-                if (used == 8 || cur.hiMask != 0) {
+                if (used == Lanes || cur.hiMask != 0) {
                     emit(cur);
-                    cur = Batch{};
+                    cur = B{};
                     used = 0;
                 }
             }
