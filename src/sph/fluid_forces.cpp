@@ -98,7 +98,7 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
 
 #if defined(__AVX512F__)
 /// Particles [i0, i1) of one phase and one variant (FluidForces' flags), with their batches
-/// from `bt` on (consecutive particles' batches are consecutive) and their own sums to `own*`.
+/// from `bt` on (consecutive particles' batches are consecutive).
 struct PairRun {
     std::size_t i0, i1;
     const neighbor::StripList::Batch* bt;
@@ -106,7 +106,6 @@ struct PairRun {
     const RepRow* rep;
     Real mu;
     bool wall;
-    Real *ownDrho, *ownAx, *ownAy;
 };
 
 /// The same pairs, 8 lanes at a time with lane masks (no branches on the data): the i sums in
@@ -251,10 +250,12 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
             subFrom(axOut, sjx);
             subFrom(ayOut, sjy);
         }
-        // i's own sums go to their own arrays (no read of what other particles just stored).
-        run.ownDrho[i] = iWall ? 0.0 : _mm512_reduce_add_pd(sr);
-        run.ownAx[i] = iWall ? 0.0 : _mm512_reduce_add_pd(sx);
-        run.ownAy[i] = iWall ? 0.0 : _mm512_reduce_add_pd(sy);
+        // i's own sums join the shares it has had so far (walls keep their zero rates).
+        if (!iWall) {
+            drhoOut[i] += _mm512_reduce_add_pd(sr);
+            axOut[i] += _mm512_reduce_add_pd(sx);
+            ayOut[i] += _mm512_reduce_add_pd(sy);
+        }
     }
 }
 
@@ -395,7 +396,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     const std::size_t n = ps.size();
     if (flagsGeneration_ != list.generation() || pairFlags_.size() != n) refreshListCache(ps, list);
-    for (auto* v : {&pOverRho2_, &invRho_, &muIr_, &vvx_, &vvy_, &ownDrho_, &ownAx_, &ownAy_}) v->resize(n);
+    for (auto* v : {&pOverRho2_, &invRho_, &muIr_, &vvx_, &vvy_}) v->resize(n);
     // Once per particle: p/rho^2, 1/rho, mu/rho, the viscous velocity (walls: Adami's
     // extrapolated one), so the loop holds no divisions; the rates start from the body force.
     {
@@ -465,8 +466,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
 #if defined(__AVX512F__)
             static_assert(kWrap == 1 && kRep == 2 && kWalls == 4 && kUniform == 8, "kAvx512Variants' index");
             if (!scalar) {
-                const PairRun run{i,         e,          list.batches(i),   list.batchStarts(), &repRows[a],
-                                  params_.phases.mu[a], wall, ownDrho_.data(), ownAx_.data(),      ownAy_.data()};
+                const PairRun run{i, e, list.batches(i), list.batchStarts(), &repRows[a], params_.phases.mu[a], wall};
                 kAvx512Variants[f](in, run);
                 i = e;
                 continue;
@@ -478,10 +478,11 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                 Real drho = 0, ax = 0, ay = 0;
                 if (f & kWrap) pairHalfScalar<true>(in, pi, list.batches(i), list.batchCount(i), drho, ax, ay);
                 else pairHalfScalar<false>(in, pi, list.batches(i), list.batchCount(i), drho, ax, ay);
-                // i's own sums go to their own arrays (no read of what other particles just stored).
-                ownDrho_[i] = wall ? 0.0 : drho;
-                ownAx_[i] = wall ? 0.0 : ax;
-                ownAy_[i] = wall ? 0.0 : ay;
+                if (!wall) {
+                    ps.drho[i] += drho;
+                    ps.ax[i] += ax;
+                    ps.ay[i] += ay;
+                }
             }
         }
     };
@@ -513,18 +514,6 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
             }
 #pragma omp barrier
         }
-    }
-    Real* __restrict drho = ps.drho.data();
-    Real* __restrict ax = ps.ax.data();
-    Real* __restrict ay = ps.ay.data();
-    const Real* __restrict od = ownDrho_.data();
-    const Real* __restrict ox = ownAx_.data();
-    const Real* __restrict oy = ownAy_.data();
-#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-        drho[i] += od[i];
-        ax[i] += ox[i];
-        ay[i] += oy[i];
     }
 }
 
