@@ -35,6 +35,11 @@ struct BatchLanes {
                                     static_cast<__mmask8>(m & hiMask), hi(p));
     }
     __m512d load(const Real* p) const noexcept { return load(p, mask()); }
+    /// The same for the lanes in `m`, src elsewhere.
+    __m512d load(const Real* p, __mmask8 m, __m512d src) const noexcept {
+        return _mm512_mask_loadu_pd(_mm512_mask_loadu_pd(src, static_cast<__mmask8>(m & loMask), p + lo),
+                                    static_cast<__mmask8>(m & hiMask), hi(p));
+    }
     /// The phases of the lanes, widened to 64 bits (for permutes of per-phase tables).
     __m512i loadPhase(const std::int32_t* p) const noexcept {
         return _mm512_cvtepi32_epi64(_mm256_mask_loadu_epi32(_mm256_maskz_loadu_epi32(loMask, p + lo), hiMask, hi(p)));

@@ -24,7 +24,7 @@ namespace {
 
 /// What the half-list pair loop reads and writes: per-particle arrays and constants.
 struct PairInputs {
-    const Real *x, *y, *vx, *vy, *vvx, *vvy, *m, *pr, *ir, *muIr;
+    const Real *x, *y, *vx, *vy, *wvx, *wvy, *m, *pr, *ir, *muIr;
     const std::int32_t* phase;
     Real *drho, *ax, *ay;
     Real rc2, eta2, invH;
@@ -71,8 +71,9 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
             const Real C = F * ((pi.vx - in.vx[j]) * dx + (pi.vy - in.vy[j]) * dy);
             const Real P = F * (pi.pr + in.pr[j]);
             const Real V = F * r2 / (r2 + in.eta2) * pi.ir * (pi.mu * in.ir[j] + in.muIr[j]);
-            const Real tx = V * (pi.vvx - in.vvx[j]) - P * dx;
-            const Real ty = V * (pi.vvy - in.vvy[j]) - P * dy;
+            // The viscous term takes a wall's extrapolated velocity (Adami 2012).
+            const Real tx = V * (pi.vvx - (jw ? in.wvx[j] : in.vx[j])) - P * dx;
+            const Real ty = V * (pi.vvy - (jw ? in.wvy[j] : in.vy[j])) - P * dy;
             Real gi = 0, gj = 0;
             const auto b = static_cast<std::size_t>(in.phase[j]);
             if (r2 < pi.rep->r0sq[b]) {
@@ -124,8 +125,8 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
     const Real* __restrict ys = in.y;
     const Real* __restrict vxs = in.vx;
     const Real* __restrict vys = in.vy;
-    const Real* __restrict vvxs = in.vvx;
-    const Real* __restrict vvys = in.vvy;
+    const Real* __restrict wvxs = in.wvx;
+    const Real* __restrict wvys = in.wvy;
     const Real* __restrict ms = in.m;
     const Real* __restrict prs = in.pr;
     const Real* __restrict irs = in.ir;
@@ -155,8 +156,8 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
                       vyi = _mm512_set1_pd(vys[i]), pri = _mm512_set1_pd(prs[i]), mi = _mm512_set1_pd(ms[i]);
         __m512d vvxi = zero, vvyi = zero, iri = zero, twoMuIri = zero;
         if constexpr (Walls) {
-            vvxi = _mm512_set1_pd(vvxs[i]);
-            vvyi = _mm512_set1_pd(vvys[i]);
+            vvxi = _mm512_set1_pd(iWall ? wvxs[i] : vxs[i]);
+            vvyi = _mm512_set1_pd(iWall ? wvys[i] : vys[i]);
         }
         if constexpr (Uniform) twoMuIri = _mm512_set1_pd(2.0 * run.mu * irs[i]);
         else iri = _mm512_set1_pd(irs[i]);
@@ -196,8 +197,9 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
                                                    _mm512_fmadd_pd(fInBr, r, fInA));
             // Uniform: m_i F, so that C, P, V and T below come out multiplied by the mass.
             const __m512d Fm = Uniform ? _mm512_mul_pd(mi, F) : F;
-            const __m512d dvx = _mm512_sub_pd(vxi, ld(vxs));
-            const __m512d dvy = _mm512_sub_pd(vyi, ld(vys));
+            const __m512d vxj = ld(vxs), vyj = ld(vys);
+            const __m512d dvx = _mm512_sub_pd(vxi, vxj);
+            const __m512d dvy = _mm512_sub_pd(vyi, vyj);
             const __m512d C = _mm512_mul_pd(Fm, _mm512_fmadd_pd(dvx, dx, _mm512_mul_pd(dvy, dy)));
             const __m512d P = _mm512_mul_pd(Fm, _mm512_add_pd(pri, ld(prs)));
             // 1/(r^2 + eta^2): estimate, two Newton steps z <- z + z (1 - d z).
@@ -214,8 +216,10 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
                                   _mm512_fmadd_pd(mui, ld(irs), ld(muIrs)));
             __m512d wdvx = dvx, wdvy = dvy;
             if constexpr (Walls) {
-                wdvx = _mm512_sub_pd(vvxi, ld(vvxs));
-                wdvy = _mm512_sub_pd(vvyi, ld(vvys));
+                // Wall lanes take the wall's extrapolated velocity in the viscous term.
+                const auto wallLanes = static_cast<__mmask8>(near & ~store);
+                wdvx = _mm512_sub_pd(vvxi, bl.load(wvxs, wallLanes, vxj));
+                wdvy = _mm512_sub_pd(vvyi, bl.load(wvys, wallLanes, vyj));
             }
             const __m512d tx = _mm512_fnmadd_pd(P, dx, _mm512_mul_pd(V, wdvx));
             const __m512d ty = _mm512_fnmadd_pd(P, dy, _mm512_mul_pd(V, wdvy));
@@ -396,23 +400,17 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     const std::size_t n = ps.size();
     if (flagsGeneration_ != list.generation() || pairFlags_.size() != n) refreshListCache(ps, list);
-    for (auto* v : {&pOverRho2_, &invRho_, &muIr_, &vvx_, &vvy_}) v->resize(n);
-    // Once per particle: p/rho^2, 1/rho, mu/rho, the viscous velocity (walls: Adami's
-    // extrapolated one), so the loop holds no divisions; the rates start from the body force.
+    for (auto* v : {&pOverRho2_, &invRho_, &muIr_}) v->resize(n);
+    // Once per particle: p/rho^2, 1/rho, mu/rho, so the loop holds no divisions; the rates
+    // start from the body force.
     {
         // Raw, unaliased pointers so that the loop vectorises.
         const Real* __restrict rho = ps.rho.data();
         const Real* __restrict p = ps.p.data();
-        const Real* __restrict vx = ps.vx.data();
-        const Real* __restrict vy = ps.vy.data();
-        const Real* __restrict wvx = ps.wvx.data();
-        const Real* __restrict wvy = ps.wvy.data();
         const std::int32_t* __restrict phase = ps.phase.data();
         Real* __restrict oIr = invRho_.data();
         Real* __restrict oPr = pOverRho2_.data();
         Real* __restrict oMuIr = muIr_.data();
-        Real* __restrict oVvx = vvx_.data();
-        Real* __restrict oVvy = vvy_.data();
         Real* __restrict drho = ps.drho.data();
         Real* __restrict ax = ps.ax.data();
         Real* __restrict ay = ps.ay.data();
@@ -420,23 +418,19 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
         std::array<Real, kPhaseCount> gx{}, gy{};
         for (std::size_t a = 0; a < kPhaseCount; ++a)
             if (static_cast<std::int32_t>(a) != kWall) { gx[a] = bodyForce[a].x; gy[a] = bodyForce[a].y; }
-#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) firstprivate(mu, gx, gy) if (n >= kParallelMinParticles)
         for (std::size_t i = 0; i < n; ++i) {
-            const auto ph = static_cast<std::size_t>(phase[i]);
             const Real ir = 1.0 / rho[i];
             oIr[i] = ir;
             oPr[i] = p[i] * ir * ir;
-            oMuIr[i] = mu[ph] * ir;
-            const bool w = phase[i] == kWall;
-            oVvx[i] = w ? wvx[i] : vx[i];
-            oVvy[i] = w ? wvy[i] : vy[i];
+            oMuIr[i] = byPhase(mu, phase[i]) * ir;
             drho[i] = 0;
-            ax[i] = gx[ph];
-            ay[i] = gy[ph];
+            ax[i] = byPhase(gx, phase[i]);
+            ay[i] = byPhase(gy, phase[i]);
         }
     }
     const CubicSpline2D& k = kernel_;
-    const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), vvx_.data(), vvy_.data(),
+    const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), ps.wvx.data(), ps.wvy.data(),
                         ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr_.data(), ps.phase.data(),
                         ps.drho.data(), ps.ax.data(), ps.ay.data(),
                         list.cutoff() < k.support() ? list.cutoff() * list.cutoff() : k.support() * k.support(),
@@ -473,7 +467,8 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
             }
 #endif
             for (; i < e; ++i) {
-                const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], vvx_[i], vvy_[i], ps.mass[i], pOverRho2_[i],
+                const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], wall ? ps.wvx[i] : ps.vx[i],
+                               wall ? ps.wvy[i] : ps.vy[i], ps.mass[i], pOverRho2_[i],
                                invRho_[i], params_.phases.mu[a], wall, &repRows[a]};
                 Real drho = 0, ax = 0, ay = 0;
                 if (f & kWrap) pairHalfScalar<true>(in, pi, list.batches(i), list.batchCount(i), drho, ax, ay);

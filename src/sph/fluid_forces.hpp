@@ -87,8 +87,6 @@ private:
     std::vector<Real> pOverRho2_, invRho_;
     std::vector<Real> mu_;    // the CellList path: mu per particle
     std::vector<Real> muIr_;  // the StripList path: mu/rho per particle
-    // Per particle, for the pair loop: viscous velocity (walls: Adami's extrapolated one).
-    std::vector<Real> vvx_, vvy_;
     // Per particle, per list build: which variant of the pair loop its candidates need.
     static constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4, kUniform = 8;
     std::vector<std::uint8_t> pairFlags_;
