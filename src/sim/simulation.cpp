@@ -49,8 +49,12 @@ void Simulation::step() {
     {
         ScopedTimer t(timers_, tNeighbours_);
         if (rebuildRequested_ || list_.needsRebuild(moved2, ps_.size()) ||
-            (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0))
+            (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0)) {
+            // The sort and the list need finite positions inside the box: a bad state stops
+            // here with the guards' message, not inside the sort.
+            checkGuards();
             rebuildNeighbours();
+        }
     }
     computeForces();
     bool screened = false;

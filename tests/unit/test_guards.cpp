@@ -131,3 +131,23 @@ TEST(Guards, EachKindStopsAStepThroughTheKicksScreen) {
         EXPECT_NE(msg.find("density outside its band"), std::string::npos) << msg;
     }
 }
+
+TEST(Guards, ANaNPositionAtAStepThatRebuildsItsListStopsWithTheGuardsMessage) {
+    // The list's sort and invariants need finite positions: a step that has to rebuild must
+    // refuse a non-finite state with the guard's message (InstabilityError), not fail inside
+    // the sort (an InternalError, or worse).
+    auto s = smallChannel();
+    auto& ps = s.particles();
+    const std::size_t i = middle(s);
+    ps.x[i] = std::numeric_limits<Real>::quiet_NaN();
+    // Another plasma particle moved by more than the skin: the step rebuilds.
+    std::size_t j = i + 1;
+    while (ps.phaseOf(j) != Phase::Plasma) ++j;
+    ps.x[j] = s.params().box.wrapX(ps.x[j] + 0.5 * s.params().fluid.h);
+    try {
+        s.step();
+        ADD_FAILURE() << "the step went through";
+    } catch (const InstabilityError& e) {
+        EXPECT_NE(std::string(e.what()).find("non-finite value"), std::string::npos) << e.what();
+    }
+}
