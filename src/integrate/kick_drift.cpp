@@ -6,36 +6,38 @@
 namespace rbcsph::integrate {
 
 namespace {
+/// The arrays the kicks and the drift touch, as raw pointers; both loops below are `omp simd`
+/// and take their own copy (firstprivate), so that they vectorise.
+struct KickArrays {
+    Real *x, *y, *vx, *vy, *rho;
+    const Real *ax, *ay, *drho;
+    const std::int32_t* phase;
+    explicit KickArrays(ParticleSet& ps)
+        : x(ps.x.data()), y(ps.y.data()), vx(ps.vx.data()), vy(ps.vy.data()), rho(ps.rho.data()),
+          ax(ps.ax.data()), ay(ps.ay.data()), drho(ps.drho.data()), phase(ps.phase.data()) {}
+};
+constexpr auto kWall = static_cast<std::int32_t>(Phase::Wall);
+
 /// The loop of kick (dtKick), drift (dtDrift) and, if Disp, the largest squared displacement
-/// from (x0, y0); on raw pointers so that it vectorises. Walls have zero rates (FluidForces),
-/// but are skipped explicitly anyway.
+/// from (x0, y0). Walls have zero rates (FluidForces), but are skipped explicitly anyway.
 template <bool Disp>
 Real kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, const Real* __restrict x0,
                    const Real* __restrict y0) {
     const std::size_t n = ps.size();
-    const auto wall = static_cast<std::int32_t>(Phase::Wall);
-    Real* __restrict x = ps.x.data();
-    Real* __restrict y = ps.y.data();
-    Real* __restrict vx = ps.vx.data();
-    Real* __restrict vy = ps.vy.data();
-    Real* __restrict rho = ps.rho.data();
-    const Real* __restrict ax = ps.ax.data();
-    const Real* __restrict ay = ps.ay.data();
-    const Real* __restrict drho = ps.drho.data();
-    const std::int32_t* __restrict phase = ps.phase.data();
+    const KickArrays a(ps);
     const Box bx = box;
     const Real lx = box.lx(), invLx = Disp ? 1.0 / box.lx() : 0.0;
     Real worst = 0;
-#pragma omp parallel for simd schedule(static) reduction(max : worst) if (n >= kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) reduction(max : worst) firstprivate(a) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
-        const Real k = phase[i] == wall ? 0.0 : dtKick;
-        const Real u = vx[i] + k * ax[i], w = vy[i] + k * ay[i];
-        vx[i] = u;
-        vy[i] = w;
-        rho[i] += k * drho[i];
-        const Real xn = bx.wrapXOnce(x[i] + dtDrift * u), yn = y[i] + dtDrift * w;
-        x[i] = xn;
-        y[i] = yn;
+        const Real k = a.phase[i] == kWall ? 0.0 : dtKick;
+        const Real u = a.vx[i] + k * a.ax[i], w = a.vy[i] + k * a.ay[i];
+        a.vx[i] = u;
+        a.vy[i] = w;
+        a.rho[i] += k * a.drho[i];
+        const Real xn = bx.wrapXOnce(a.x[i] + dtDrift * u), yn = a.y[i] + dtDrift * w;
+        a.x[i] = xn;
+        a.y[i] = yn;
         if constexpr (Disp) {
             Real dx = xn - x0[i];
             dx -= lx * std::nearbyint(dx * invLx);
@@ -49,29 +51,18 @@ Real kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, c
 
 bool kickAndScreen(ParticleSet& ps, Real dt, const StateScreen& screen) {
     const std::size_t n = ps.size();
-    const auto wall = static_cast<std::int32_t>(Phase::Wall);
-    const Real* __restrict x = ps.x.data();
-    const Real* __restrict y = ps.y.data();
-    Real* __restrict vx = ps.vx.data();
-    Real* __restrict vy = ps.vy.data();
-    Real* __restrict rho = ps.rho.data();
-    const Real* __restrict ax = ps.ax.data();
-    const Real* __restrict ay = ps.ay.data();
-    const Real* __restrict drho = ps.drho.data();
-    const std::int32_t* __restrict phase = ps.phase.data();
+    const KickArrays a(ps);
     const StateScreen sc = screen;
     // One reduction (a Real): 0 if every particle passes, > 0 or NaN otherwise.
     Real bad = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : bad) firstprivate(sc) if (n >= kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) reduction(+ : bad) firstprivate(a, sc) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
-        const Real k = phase[i] == wall ? 0.0 : dt;
-        const Real u = vx[i] + k * ax[i], w = vy[i] + k * ay[i], r = rho[i] + k * drho[i];
-        vx[i] = u;
-        vy[i] = w;
-        rho[i] = r;
-        // z - z is 0 for finite z and NaN for NaN or Inf, so the sum is NaN if any value is.
-        bad += (x[i] - x[i]) + (y[i] - y[i]) + (u - u) + (w - w) + (ax[i] - ax[i]) + (ay[i] - ay[i]) +
-               sc.rejects(x[i], y[i], r, phase[i]);
+        const Real k = a.phase[i] == kWall ? 0.0 : dt;
+        const Real u = a.vx[i] + k * a.ax[i], w = a.vy[i] + k * a.ay[i], r = a.rho[i] + k * a.drho[i];
+        a.vx[i] = u;
+        a.vy[i] = w;
+        a.rho[i] = r;
+        bad += sc.rejects(a.x[i], a.y[i], u, w, a.ax[i], a.ay[i], r, a.phase[i]);
     }
     return bad == 0;
 }

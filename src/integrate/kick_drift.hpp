@@ -18,12 +18,15 @@ namespace rbcsph::integrate {
 struct StateScreen {
     Real xlo = 0, xhi = 0, ylo = 0, yhi = 0;
     std::array<Real, kPhaseCount> rhoLo{}, rhoHi{};
-    /// 0 if (x, y) is inside and rho within the band of phase ph, > 0 if not. A sum of
-    /// separate selects without indexed loads (`byPhase`): GCC 12 vectorises the loops calling
-    /// it in this form, not with one chain of ands.
-    Real rejects(Real x, Real y, Real rho, std::int32_t ph) const noexcept {
-        return ((y >= ylo) & (y <= yhi) & (x >= xlo) & (x < xhi) ? 0.0 : 1.0) + (rho >= byPhase(rhoLo, ph) ? 0.0 : 1.0) +
-               (rho <= byPhase(rhoHi, ph) ? 0.0 : 1.0);
+    /// 0 if the particle passes, > 0 or NaN if not: x, y, v and a finite (z - z is 0 for a
+    /// finite z and NaN for NaN or Inf), (x, y) inside, rho within the band of phase ph. A sum
+    /// of separate terms and selects without indexed loads (`byPhase`): GCC 12 vectorises the
+    /// loops calling it in this form, not with one chain of ands. Summed over the particles,
+    /// 0 means all pass.
+    Real rejects(Real x, Real y, Real vx, Real vy, Real ax, Real ay, Real rho, std::int32_t ph) const noexcept {
+        const Real finite = (x - x) + (y - y) + (vx - vx) + (vy - vy) + (ax - ax) + (ay - ay);
+        return finite + ((y >= ylo) & (y <= yhi) & (x >= xlo) & (x < xhi) ? 0.0 : 1.0) +
+               (rho >= byPhase(rhoLo, ph) ? 0.0 : 1.0) + (rho <= byPhase(rhoHi, ph) ? 0.0 : 1.0);
     }
 };
 /// The kick: v += dt a and rho += dt drho for every non-wall particle; then screen every

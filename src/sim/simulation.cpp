@@ -159,9 +159,7 @@ void Simulation::checkGuards() const {
         Real bad = 0;
 #pragma omp parallel for simd schedule(static) reduction(+ : bad) firstprivate(sc) if (n >= kParallelMinParticles)
         for (std::size_t i = 0; i < n; ++i) {
-            // x - x is 0 for finite x and NaN for NaN or Inf.
-            bad += (x[i] - x[i]) + (y[i] - y[i]) + (vx[i] - vx[i]) + (vy[i] - vy[i]) + (ax[i] - ax[i]) +
-                   (ay[i] - ay[i]) + sc.rejects(x[i], y[i], rho[i], phase[i]);
+            bad += sc.rejects(x[i], y[i], vx[i], vy[i], ax[i], ay[i], rho[i], phase[i]);
         }
         if (bad == 0) return;
     }
