@@ -69,7 +69,7 @@ public:
     void computeRates(ParticleSet& ps, const neighbor::CellList& cells);
     /// The same sums over a StripList's half list (the Simulation's path), plus the body-force
     /// acceleration per phase (m/s^2) on non-wall particles: per-particle quantities once, then
-    /// a branch-free loop over the list's quads (AVX-512 where the build has it: square root
+    /// a branch-free loop over the list's 8-lane batches (AVX-512 where the build has it: square root
     /// and divisions by hardware estimates refined by two Newton steps, i.e. to round-off),
     /// each pair once. Precondition: the list is valid for the current positions (no particle
     /// moved more than skin/2 since its build) with cutoff >= 2h.
