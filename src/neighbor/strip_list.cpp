@@ -68,6 +68,8 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
     count_.assign(n, 0);
     nearEdge_.assign(n, 0);
     const Real* xs = x.data();
+    const Real* ys = y.data();
+    const Real R2 = R * R;
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
         const Real xi = x[i], yi = y[i];
@@ -85,11 +87,19 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
             const Real chord = std::sqrt(R * R - dy * dy);
             const std::uint32_t b = stripStart_[static_cast<std::size_t>(s)];
             const std::uint32_t e = stripStart_[static_cast<std::size_t>(s) + 1];
-            auto window = [&](Real a, Real z) {  // indices of the strip with a <= x <= z
-                const auto* first = std::lower_bound(xs + b, xs + e, a);
-                const auto* last = std::upper_bound(first, xs + e, z);
-                if (first < last)
-                    out[c++] = Range{static_cast<std::uint32_t>(first - xs), static_cast<std::uint32_t>(last - xs)};
+            // Indices of the strip with a <= x <= z, trimmed at both ends to the first and
+            // last particle within R of i (the chord over the strip's nearest edge holds the
+            // strip's corners too: trimmed, a row of particles gives just the row's pairs).
+            auto within = [&](std::uint32_t j) {
+                const Real ex = box.wrapDx(xi - xs[j]), ey = yi - ys[j];
+                return ex * ex + ey * ey < R2;
+            };
+            auto window = [&](Real a, Real z) {
+                auto first = static_cast<std::uint32_t>(std::lower_bound(xs + b, xs + e, a) - xs);
+                auto last = static_cast<std::uint32_t>(std::upper_bound(xs + first, xs + e, z) - xs);
+                while (first < last && !within(first)) ++first;
+                while (last > first && !within(last - 1)) --last;
+                if (first < last) out[c++] = Range{first, last};
             };
             const Real a = xi - chord, z = xi + chord;
             if (a < box.xlo) {  // wraps below: [xlo, z] and the image [a + lx, xhi)

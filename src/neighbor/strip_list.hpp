@@ -5,11 +5,13 @@
 /// Particles are sorted into horizontal strips (height `R/3`, R = cutoff + skin) and by x
 /// within each strip (`sortOrder`; the caller permutes its particles by it). For each particle
 /// i and each strip within R, the particles of the strip whose x lies within the chord of the
-/// circle of radius R over that strip form one contiguous index range (two where the window
-/// wraps around the periodic x boundary). Every particle within R of i at build time is in a
-/// range of i, so while no particle has moved more than skin/2 since the build
-/// (`needsRebuild`), every pair closer than the cutoff is found. About 1.3 candidates per real
-/// neighbour, read with unit stride (no index lists): loops over a range vectorise.
+/// circle of radius R over that strip, trimmed at both ends to the first and last particle
+/// within R of i, form one contiguous index range (two where the window wraps around the
+/// periodic x boundary). Every particle within R of i at build time is in a range of i, so
+/// while no particle has moved more than skin/2 since the build (`needsRebuild`), every pair
+/// closer than the cutoff is found. About 1.2 candidates per real neighbour (1.1 when the
+/// particles lie in rows, as on a lattice), read with unit stride (no index lists): loops over
+/// a range vectorise.
 ///
 /// Distances are minimum images along x for particles flagged `nearEdge` (within R + skin of
 /// the periodic boundary at build time), so particles may wrap across x between builds.

@@ -2,6 +2,7 @@
 // and after particles moved (less than half the skin), including across the periodic x edge.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 #include <utility>
@@ -66,4 +67,33 @@ TEST(StripList, PairsEqualBruteForceAtBuildAndAfterMovingLessThanHalfTheSkin) {
     xs[7] = box.wrapX(l.builtX()[7] + 0.6 * skin);
     ys[7] = l.builtY()[7];
     EXPECT_TRUE(l.needsRebuild(xs, ys));
+}
+
+// The ranges are trimmed to the disc of radius R = cutoff + skin: each one starts and ends at
+// a particle within R of i at build (minimum image), so a strip's corners beyond R, which
+// the chord over the strip's nearest edge takes in, cost the pair loop no lanes. (The
+// untrimmed chord fails this on most particles.)
+TEST(StripList, EachRangeStartsAndEndsWithinTheCutoffPlusSkin) {
+    const Box box{0.0, 1.0, -0.1, 0.6};
+    const Real rc = 0.08, skin = 0.01, R = rc + skin;
+    std::mt19937 gen(5);
+    std::uniform_real_distribution<Real> ux(0.0, 1.0), uy(-0.1, 0.6);
+    std::vector<Real> x, y;
+    for (int k = 0; k < 1500; ++k) { x.push_back(ux(gen)); y.push_back(uy(gen)); }
+    neighbor::StripList l;
+    const auto order = l.sortOrder(box, rc, skin, x, y);
+    std::vector<Real> xs(x.size()), ys(y.size());
+    for (std::size_t k = 0; k < order.size(); ++k) { xs[k] = x[order[k]]; ys[k] = y[order[k]]; }
+    l.build(box, rc, skin, xs, ys);
+    auto dist = [&](std::size_t i, std::uint32_t j) { return std::hypot(box.wrapDx(xs[i] - xs[j]), ys[i] - ys[j]); };
+    std::size_t ranges = 0;
+    for (std::size_t i = 0; i < xs.size(); ++i)
+        for (std::uint32_t k = 0; k < l.rangeCount(i); ++k) {
+            const auto r = l.ranges(i)[k];
+            ASSERT_LT(r.begin, r.end);
+            EXPECT_LT(dist(i, r.begin), R) << "particle " << i << ", range " << k;
+            EXPECT_LT(dist(i, r.end - 1), R) << "particle " << i << ", range " << k;
+            ++ranges;
+        }
+    EXPECT_GT(ranges, 3 * xs.size());  // several strips each (height R/3)
 }
