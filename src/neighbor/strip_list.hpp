@@ -9,9 +9,9 @@
 /// within R of i, form one contiguous index range (two where the window wraps around the
 /// periodic x boundary). Every particle within R of i at build time is in a range of i, so
 /// while no particle has moved more than skin/2 since the build (`needsRebuild`), every pair
-/// closer than the cutoff is found. About 1.2 candidates per real neighbour (1.1 when the
-/// particles lie in rows, as on a lattice), read with unit stride (no index lists): loops over
-/// a range vectorise.
+/// closer than the cutoff is found. About 1.2 candidates per real neighbour (29 for 24 on the
+/// LAMMPS benchmark's lattice, support 3 dx, skin 5 %), read with unit stride (no index
+/// lists): loops over a range vectorise.
 ///
 /// Distances are minimum images along x for particles flagged `nearEdge` (within R + skin of
 /// the periodic boundary at build time), so particles may wrap across x between builds.
