@@ -257,3 +257,23 @@ TEST(Guards, SelfIntersectingMembraneStopsWithExit3) {
     EXPECT_NE(slurp(log).find("membrane self-intersection"), std::string::npos) << slurp(log);
     EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu"));
 }
+
+TEST(Guards, FluidCrossingTheMembraneStopsWithExit3) {
+    // The shear case with its membrane repulsion switched off and the plates 25x faster
+    // (+-5 cm/s): plasma is pushed through the ring of membrane particles, and the cell's
+    // guard (no fluid on the wrong side, checked at every row of cell.csv) must stop the run
+    // with its own message. On this machine it trips at t = 0.3 ms (step 34,650); the run is
+    // given 1 ms.
+    const fs::path dir = scratch("wrongside");
+    const fs::path log = dir.string() + ".log";
+    EXPECT_EQ(run({"run", kCases + "shear.toml", "--out", dir.string(), "--set", "membrane.repulsion=0", "--set",
+                   "walls.top_velocity=5e-2", "--set", "walls.bottom_velocity=-5e-2", "--set", "time.end=1e-3",
+                   "--set", "output.interval=1e-4", "--set", "output.cell_interval=1e-5", "--no-plots"},
+                  log),
+              3);
+    const std::string msg = slurp(log);
+    EXPECT_NE(msg.find("guard 'fluid crossed the membrane' at step "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("on the wrong side"), std::string::npos) << msg;
+    EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu")) << "the last good frame stays on disk";
+    EXPECT_NE(slurp(dir / "summary.json").find("unstable"), std::string::npos);
+}
