@@ -12,24 +12,10 @@
 namespace {
 using namespace rbcsph;
 
-/// A problem with its neighbour list built and particles sorted, pressures and walls current.
-struct Prepared {
-    scenario::BuiltChannel b;
-    sph::FluidForces fluid;
-    neighbor::StripList list;
+/// bench::PreparedLammps with a cell list too.
+struct Prepared : bench::PreparedLammps {
     neighbor::CellList cells;
-    boundary::WallsAdami2012 walls;
-    Real cutoff, skin;
-    explicit Prepared(long n)
-        : b(bench::lammpsPoiseuille(bench::lammpsSize(n).first, bench::lammpsSize(n).second)),
-          fluid(b.params.fluid), cutoff(fluid.kernel().support()), skin(0.05 * cutoff) {
-        auto& ps = b.particles;
-        ps.permute(list.sortOrder(b.params.box, cutoff, skin, ps.x, ps.y));
-        list.build(b.params.box, cutoff, skin, ps.x, ps.y);
-        cells.build(b.params.box, cutoff, ps.x, ps.y);
-        fluid.computePressure(ps);
-        walls.update(ps, list, fluid, b.params.bodyForce);
-    }
+    explicit Prepared(long n) : bench::PreparedLammps(n) { cells.build(b.params.box, cutoff, b.particles.x, b.particles.y); }
 };
 
 void sizes(benchmark::internal::Benchmark* b) {

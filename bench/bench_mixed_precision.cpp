@@ -36,25 +36,15 @@ struct Batch16 {
     std::uint16_t loMask = 0, hiMask = 0;
 };
 
-struct Mixed {
-    scenario::BuiltChannel b;
-    sph::FluidForces fluid;
-    neighbor::StripList list;
-    boundary::WallsAdami2012 walls;
+struct Mixed : bench::PreparedLammps {
     std::vector<Batch16> batches;
     std::vector<std::uint32_t> start;  // particle i's batches [start[i], start[i + 1])
     std::vector<float> xf, yf, vxf, vyf, prf, irf, drf, axf, ayf;
     std::vector<Real> drho, ax, ay;  // results (float sums added into double)
     Real lanes = 0;
 
-    explicit Mixed(long n)
-        : b(bench::lammpsPoiseuille(bench::lammpsSize(n).first, bench::lammpsSize(n).second)), fluid(b.params.fluid) {
-        auto& ps = b.particles;
-        const Real cutoff = fluid.kernel().support(), skin = 0.05 * cutoff;
-        ps.permute(list.sortOrder(b.params.box, cutoff, skin, ps.x, ps.y));
-        list.build(b.params.box, cutoff, skin, ps.x, ps.y);
-        fluid.computePressure(ps);
-        walls.update(ps, list, fluid, b.params.bodyForce);
+    explicit Mixed(long n) : bench::PreparedLammps(n) {
+        const auto& ps = b.particles;
         // The half list's runs (ranges clipped above i), packed 16 lanes at a time.
         const std::size_t np = ps.size();
         start.assign(np + 1, 0);
@@ -173,51 +163,12 @@ struct Mixed {
         }
     }
 
-    /// The same plain formula in double, scalar, over the same pairs: the reference of the
-    /// float loop's accuracy. Returns the largest |float - double| over the largest |double|,
-    /// of drho and of (ax, ay).
+    /// The float loop's accuracy against the plain formula in double (bench::plainFormulaErrors).
     std::pair<Real, Real> error() {
         rates();
-        const auto& ps = b.particles;
-        const std::size_t n = ps.size();
-        const auto& k = fluid.kernel();
-        const Real m = ps.mass[n / 2], mu = fluid.params().phases.mu[0];
-        const Real eta2 = fluid.params().etaFactor * fluid.params().h * fluid.params().h;
-        std::vector<Real> d(n, 0), fx(n, 0), fy(n, 0);
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::uint32_t kk = 0; kk < list.rangeCount(i); ++kk)
-                for (std::uint32_t j = std::max<std::uint32_t>(list.ranges(i)[kk].begin, static_cast<std::uint32_t>(i) + 1);
-                     j < list.ranges(i)[kk].end; ++j) {
-                    const Real dx = ps.x[i] - ps.x[j], dy = ps.y[i] - ps.y[j], r2 = dx * dx + dy * dy;
-                    if (!(r2 < k.support() * k.support() && r2 > 0)) continue;
-                    const Real F = k.gradFactor(std::sqrt(r2)), Fm = m * F;
-                    const Real dvx = ps.vx[i] - ps.vx[j], dvy = ps.vy[i] - ps.vy[j];
-                    const Real C = Fm * (dvx * dx + dvy * dy);
-                    const Real P = Fm * (ps.p[i] / (ps.rho[i] * ps.rho[i]) + ps.p[j] / (ps.rho[j] * ps.rho[j]));
-                    const Real V = Fm * r2 / (r2 + eta2) * 2 * mu / (ps.rho[i] * ps.rho[j]);
-                    const Real tx = V * dvx - P * dx, ty = V * dvy - P * dy;
-                    d[i] += C;
-                    d[j] += C;
-                    fx[i] += tx;
-                    fy[i] += ty;
-                    fx[j] -= tx;
-                    fy[j] -= ty;
-                }
-        Real ed = 0, sd = 0, ea = 0, sa = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            ed = std::max(ed, std::fabs(drho[i] - d[i]));
-            sd = std::max(sd, std::fabs(d[i]));
-            ea = std::max({ea, std::fabs(ax[i] - fx[i]), std::fabs(ay[i] - fy[i])});
-            sa = std::max({sa, std::fabs(fx[i]), std::fabs(fy[i])});
-        }
-        return {ed / sd, ea / sa};
+        return bench::plainFormulaErrors(b.particles, list, fluid, drho, ax, ay);
     }
 };
-
-void sizes(benchmark::internal::Benchmark* b) {
-    for (long n : {5300L, 20600L, 81200L}) b->Arg(n);
-    b->Unit(benchmark::kMicrosecond);
-}
 
 /// The production pair loop (double, 8 lanes), on the same problem, for the speed ratio.
 void BM_PairLoopDouble(benchmark::State& st) {
@@ -227,7 +178,7 @@ void BM_PairLoopDouble(benchmark::State& st) {
     st.counters["batches/particle"] = static_cast<double>(p.list.batchTotal()) / static_cast<double>(p.b.particles.size());
     st.counters["lanes/particle"] = static_cast<double>(p.list.batchTotal()) * 8 / static_cast<double>(p.b.particles.size());
 }
-BENCHMARK(BM_PairLoopDouble)->Apply(sizes);
+BENCHMARK(BM_PairLoopDouble)->Apply(bench::prototypeSizes);
 
 void BM_PairLoopFloat16Prototype(benchmark::State& st) {
     Mixed p(st.range(0));
@@ -241,7 +192,7 @@ void BM_PairLoopFloat16Prototype(benchmark::State& st) {
     st.counters["err_drho"] = errRho;
     st.counters["err_a"] = errA;
 }
-BENCHMARK(BM_PairLoopFloat16Prototype)->Apply(sizes);
+BENCHMARK(BM_PairLoopFloat16Prototype)->Apply(bench::prototypeSizes);
 
 }  // namespace
 #endif
