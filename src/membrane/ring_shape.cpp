@@ -189,6 +189,22 @@ std::vector<Vec2> loadShape(const std::filesystem::path& file) {
     if (ring.size() < 3)
         throw UserError(file.string() + ": a ring needs at least 3 points, found " +
                         std::to_string(ring.size()));
+    // Springs of zero length (bending angles undefined) and rings around no area (the area
+    // penalty's A0, the fill of the inside) would only fail later, as NaN in the first step.
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+        const std::size_t next = (k + 1) % ring.size();
+        if (ring[k] == ring[next])
+            throw UserError(file.string() + ": points " + std::to_string(k + 1) + " and " + std::to_string(next + 1) +
+                            " (data lines) coincide: expected distinct neighbours around the ring");
+    }
+    const Real area = std::abs(signedArea(ring)), len = perimeter(ring);
+    if (!(area > 1e-6 * len * len)) {
+        std::ostringstream msg;
+        msg.precision(4);
+        msg << file.string() << ": the ring encloses no area (" << area << " m^2 for a perimeter of " << len
+            << " m): expected the points of a closed membrane in ring order";
+        throw UserError(msg.str());
+    }
     return ring;
 }
 

@@ -68,8 +68,9 @@ ShapeMetrics measureShape(std::span<const Vec2> ring);
 std::vector<Vec2> alignShape(std::span<const Vec2> ring, bool majorAxisVertical, Vec2 centre);
 
 /// Read a ring from a shape.csv written by `rbcsph relax`: one header line, then "x,y" in m, in
-/// ring order. Throws UserError naming the file and line for a missing file, a bad number or
-/// fewer than 3 points.
+/// ring order. Throws UserError naming the file (and line) for a missing file, a bad number,
+/// fewer than 3 points, two neighbouring points that coincide, or a ring around no area
+/// (|area| <= 1e-6 perimeter^2).
 std::vector<Vec2> loadShape(const std::filesystem::path& file);
 
 }  // namespace rbcsph::membrane

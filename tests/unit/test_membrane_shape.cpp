@@ -143,5 +143,29 @@ TEST(ShapeFile, RoundTripAndErrors) {
         out << "x [m],y [m]\n1e-6,2e-6\n2e-6,2e-6\n";
     }
     EXPECT_THROW(loadShape(dir / "short.csv"), UserError);
+    // A flat ring (all points on a line: no area) and one with a repeated point (a spring of
+    // zero length) are refused by name, not left to become NaN in the first step.
+    {
+        std::ofstream out(dir / "flat.csv");
+        out << "x [m],y [m]\n";
+        for (int k = 0; k < 10; ++k) out << k * 1e-7 << ",0\n";
+    }
+    EXPECT_THROW(loadShape(dir / "flat.csv"), UserError);
+    {
+        std::ofstream out(dir / "repeated.csv");
+        out << "x [m],y [m]\n0,0\n1e-6,0\n1e-6,0\n0,1e-6\n";
+    }
+    try {
+        loadShape(dir / "repeated.csv");
+        ADD_FAILURE() << "a repeated point was accepted";
+    } catch (const UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("points 2 and 3"), std::string::npos) << e.what();
+    }
+    // A square of side 1 um passes (area 1e-12 m^2 against 1.6e-17 for the threshold).
+    {
+        std::ofstream out(dir / "square.csv");
+        out << "x [m],y [m]\n0,0\n1e-6,0\n1e-6,1e-6\n0,1e-6\n";
+    }
+    EXPECT_EQ(loadShape(dir / "square.csv").size(), 4U);
     std::filesystem::remove_all(dir);
 }
