@@ -16,6 +16,10 @@ foreach(tier unit validation regression)
     gtest_discover_tests(${name} PROPERTIES LABELS ${tier} DISCOVERY_TIMEOUT 60)
   endforeach()
 endforeach()
+# The dependency rule of ARCHITECTURE.md: no module includes a module its DEPS do not reach.
+add_test(NAME ModuleDependencies
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/check_module_deps.cmake)
+set_tests_properties(ModuleDependencies PROPERTIES LABELS unit)
 # Scripted tests (python readers, CLI behaviour) live in tests/scripts and register themselves.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/CMakeLists.txt)
   add_subdirectory(scripts)
