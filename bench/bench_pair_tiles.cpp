@@ -8,7 +8,11 @@
 /// K = 2 has 30 % fewer batches, i.e. loads and stores, per particle for 40 % more lanes of
 /// arithmetic. (K > 2 would need a mask j > i per particle: the union clipped above the
 /// tile's first particle holds, for its third, the second; for K = 2 the only such j is the
-/// second particle itself, which the distance test drops, r^2 = 0.)
+/// second particle itself, which the distance test drops, r^2 = 0.) PadToMost: every tile gets
+/// as many batches as the tile with the most (empty, fully masked ones appended) and no early
+/// exit, so that the loop has no data-dependent branch: what an empty batch costs (its
+/// arithmetic, no memory touched) against a real one (the same arithmetic and its loads and
+/// stores).
 ///   build/bench/bench_pair_tiles --benchmark_min_time=0.3
 /// Counters: batches per tile and per particle, and the largest rate error against a scalar
 /// double reference over the same pairs, relative to the largest rate.
@@ -34,7 +38,7 @@ namespace {
 using namespace rbcsph;
 using neighbor::StripList;
 
-template <int K>
+template <int K, bool PadToMost = false>
 struct Tiles : bench::PreparedLammps {
     std::vector<StripList::Batch> batches;
     std::vector<std::uint32_t> start;  ///< tile t's batches [start[t], start[t + 1]); tile t = particles K t ...
@@ -64,6 +68,17 @@ struct Tiles : bench::PreparedLammps {
                 else merged.push_back(r);
             StripList::packRuns(merged.data(), merged.size(), [&](const StripList::Batch& bt) { batches.push_back(bt); });
             start[t + 1] = static_cast<std::uint32_t>(batches.size());
+        }
+        if constexpr (PadToMost) {  // every tile the same number of batches (empty ones appended)
+            std::uint32_t most = 0;
+            for (std::size_t t = 0; t < tiles; ++t) most = std::max(most, start[t + 1] - start[t]);
+            std::vector<StripList::Batch> padded;
+            for (std::size_t t = 0; t < tiles; ++t) {
+                padded.insert(padded.end(), batches.begin() + start[t], batches.begin() + start[t + 1]);
+                padded.resize((t + 1) * most);
+            }
+            for (std::size_t t = 0; t <= tiles; ++t) start[t] = static_cast<std::uint32_t>(t * most);
+            batches = std::move(padded);
         }
         for (auto* v : {&pr, &ir, &drho, &ax, &ay}) v->resize(n);
     }
@@ -122,7 +137,8 @@ struct Tiles : bench::PreparedLammps {
                     const __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
                     const __mmask8 near =
                         _mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(lanes, r2, rc2, _CMP_LT_OQ), r2, zero, _CMP_GT_OQ);
-                    if (near == 0) continue;
+                    if constexpr (!PadToMost)
+                        if (near == 0) continue;
                     any |= near;
                     const __m512d irr = neighbor::rsqrtRefined(r2);
                     const __m512d r = _mm512_mul_pd(r2, irr);
@@ -170,9 +186,9 @@ struct Tiles : bench::PreparedLammps {
     }
 };
 
-template <int K>
+template <int K, bool PadToMost = false>
 void BM_PairTiles(benchmark::State& st) {
-    Tiles<K> p(st.range(0));
+    Tiles<K, PadToMost> p(st.range(0));
     const auto [errRho, errA] = p.error();
     for (auto _ : st) p.rates();
     const auto n = static_cast<double>(p.n);
@@ -184,6 +200,7 @@ void BM_PairTiles(benchmark::State& st) {
 }
 BENCHMARK(BM_PairTiles<1>)->Apply(bench::prototypeSizes);
 BENCHMARK(BM_PairTiles<2>)->Apply(bench::prototypeSizes);
+BENCHMARK(BM_PairTiles<1, true>)->Apply(bench::prototypeSizes);
 
 }  // namespace
 #endif
