@@ -34,18 +34,12 @@ CellMetrics CellTracker::measure(const ParticleSet& ps, const Box& box, const st
     }
     m.area = 0.5 * std::fabs(area2);
 
-    // Principal axes of the membrane points about the centroid.
-    Real sxx = 0, syy = 0, sxy = 0;
+    // Principal axes of the enclosed area about its centroid (the shape's, not the membrane
+    // particles': those crowd where the membrane is compressed).
     Vec2 vmean{};
-    for (std::size_t k = 0; k < n_; ++k) {
-        const Vec2 d = ring_[k] - m.centroid;
-        sxx += d.x * d.x;
-        syy += d.y * d.y;
-        sxy += d.x * d.y;
-        vmean += ps.vel(indexOfId[static_cast<std::size_t>(firstId_) + k]);
-    }
+    for (std::size_t k = 0; k < n_; ++k) vmean += ps.vel(indexOfId[static_cast<std::size_t>(firstId_) + k]);
     m.velocity = vmean / static_cast<Real>(n_);
-    const Real theta = 0.5 * std::atan2(2 * sxy, sxx - syy);
+    const Real theta = polygonMajorAxisAngle(ring, m.centroid);
     Vec2 e{std::cos(theta), std::sin(theta)};
     if (dot(e, axisDir_) < 0) e = -e;  // keep the sign continuous in time
     axisDir_ = e;

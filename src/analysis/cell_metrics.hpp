@@ -3,7 +3,8 @@
 /// principal axes, inclination, the tagged particle's angles, deformation index, parachute
 /// measures, fluid on the wrong side of the membrane, cytoplasm rotation.
 ///
-/// Principal axes are those of the membrane points' second moments about the area centroid;
+/// Principal axes are those of the enclosed area's second moments about its centroid
+/// (`polygonMajorAxisAngle`: the shape's, whatever the spacing of the membrane particles);
 /// u runs along the major axis, s along the minor one. The tracker keeps the major-axis sign
 /// continuous in time so that angles can be unwrapped.
 #include <cstdint>

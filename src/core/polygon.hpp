@@ -1,6 +1,6 @@
 #pragma once
 /// \file Plane geometry of a closed polygon (the membrane ring): inside test, distance, area
-/// centroid. Pure functions; points in m.
+/// centroid, principal axis of the area moments. Pure functions; points in m.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -57,6 +57,29 @@ inline Vec2 polygonCentroid(std::span<const Vec2> poly) noexcept {
         return m / static_cast<Real>(n);
     }
     return {cx / (3 * a), cy / (3 * a)};
+}
+
+/// Angle in (-pi/2, pi/2] of the major principal axis of the polygon's second moments of
+/// area about `centroid` (its area centroid): a property of the shape alone, whatever the
+/// spacing of its vertices along the boundary (moments of the vertices themselves would lean
+/// towards where they are denser). For either orientation of the ring.
+inline Real polygonMajorAxisAngle(std::span<const Vec2> poly, Vec2 centroid) noexcept {
+    Real twiceA = 0, ixx = 0, iyy = 0, ixy = 0;
+    const std::size_t n = poly.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        twiceA += cross(poly[i], poly[(i + 1) % n]);
+        const Vec2 a = poly[i] - centroid, b = poly[(i + 1) % n] - centroid;
+        const Real w = cross(a, b);
+        ixx += (a.x * a.x + a.x * b.x + b.x * b.x) * w;
+        iyy += (a.y * a.y + a.y * b.y + b.y * b.y) * w;
+        ixy += (a.x * b.y + 2 * a.x * a.y + 2 * b.x * b.y + b.x * a.y) * w;
+    }
+    // Divided by the signed area, so that the tensor is positive for either orientation.
+    const Real area = twiceA / 2;
+    ixx /= 12 * area;
+    iyy /= 12 * area;
+    ixy /= 24 * area;
+    return Real(0.5) * std::atan2(2 * ixy, ixx - iyy);
 }
 
 }  // namespace rbcsph

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/polygon.hpp"
 #include "membrane/ring_energy.hpp"
 
 namespace rbcsph::membrane {
@@ -124,25 +125,9 @@ ShapeMetrics measureShape(std::span<const Vec2> ring) {
     RBCSPH_CHECK_GE(ring.size(), std::size_t{3});
     const std::size_t n = ring.size();
     const Moments mom = areaMoments(ring);
-    // Second moments of area about the centroid (signed by orientation; divided by the signed
-    // area below, so the tensor is positive for either orientation).
-    Real ixx = 0;
-    Real iyy = 0;
-    Real ixy = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const Vec2 a = ring[i] - mom.centroid;
-        const Vec2 b = ring[(i + 1) % n] - mom.centroid;
-        const Real w = cross(a, b);
-        ixx += (a.x * a.x + a.x * b.x + b.x * b.x) * w;
-        iyy += (a.y * a.y + a.y * b.y + b.y * b.y) * w;
-        ixy += (a.x * b.y + 2 * a.x * a.y + 2 * b.x * b.y + b.x * a.y) * w;
-    }
-    ixx /= 12 * mom.area;
-    iyy /= 12 * mom.area;
-    ixy /= 24 * mom.area;
     ShapeMetrics m;
     m.centroid = mom.centroid;
-    m.majorAxisAngle = Real(0.5) * std::atan2(2 * ixy, ixx - iyy);
+    m.majorAxisAngle = polygonMajorAxisAngle(ring, mom.centroid);
     const Real c = std::cos(m.majorAxisAngle);
     const Real s = std::sin(m.majorAxisAngle);
     std::vector<Vec2> q(n);  // (u, v): u along the major axis, v across it
