@@ -23,6 +23,13 @@ struct Box {
         s = s >= xhi ? s - lx() : s;  // round-off at the upper edge, as wrapX
         return s < xlo ? xlo : s;
     }
+    /// |(dx, dy)|^2 with dx taken to its minimum image, given 1/lx (invLx): a multiply, no
+    /// division, so that loops over particles vectorise (the neighbour list's displacement
+    /// since its build: StripList::needsRebuild, integrate::kickDrift).
+    Real minimumImageDistance2(Real dx, Real dy, Real invLx) const noexcept {
+        dx -= lx() * std::nearbyint(dx * invLx);
+        return dx * dx + dy * dy;
+    }
     /// Map x into [xlo, xhi).
     Real wrapX(Real x) const noexcept {
         Real s = x - lx() * std::floor((x - xlo) / lx());

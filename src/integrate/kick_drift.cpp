@@ -26,7 +26,7 @@ Real kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, c
     const std::size_t n = ps.size();
     const KickArrays a(ps);
     const Box bx = box;
-    const Real lx = box.lx(), invLx = Disp ? 1.0 / box.lx() : 0.0;
+    const Real invLx = Disp ? 1.0 / box.lx() : 0.0;
     Real worst = 0;
 #pragma omp parallel for simd schedule(static) reduction(max : worst) firstprivate(a) if (n >= kParallelMinParticles)
     for (std::size_t i = 0; i < n; ++i) {
@@ -38,12 +38,7 @@ Real kickDriftLoop(ParticleSet& ps, const Box& box, Real dtKick, Real dtDrift, c
         const Real xn = bx.wrapXOnce(a.x[i] + dtDrift * u), yn = a.y[i] + dtDrift * w;
         a.x[i] = xn;
         a.y[i] = yn;
-        if constexpr (Disp) {
-            Real dx = xn - x0[i];
-            dx -= lx * std::nearbyint(dx * invLx);
-            const Real dy = yn - y0[i];
-            worst = std::max(worst, dx * dx + dy * dy);
-        }
+        if constexpr (Disp) worst = std::max(worst, bx.minimumImageDistance2(xn - x0[i], yn - y0[i], invLx));
     }
     return worst;
 }

@@ -154,15 +154,12 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
 bool StripList::needsRebuild(const std::vector<Real>& x, const std::vector<Real>& y) const {
     const std::size_t n = x.size();
     if (n != x0_.size() || n == 0) return true;
-    const Real lx = box_.lx(), invLx = 1.0 / lx;
+    const Box box = box_;
+    const Real invLx = 1.0 / box.lx();
     Real worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n >= kParallelMinParticles)
-    for (std::size_t i = 0; i < n; ++i) {
-        Real dx = x[i] - x0_[i];
-        dx -= lx * std::nearbyint(dx * invLx);
-        const Real dy = y[i] - y0_[i];
-        worst = std::max(worst, dx * dx + dy * dy);
-    }
+    for (std::size_t i = 0; i < n; ++i)
+        worst = std::max(worst, box.minimumImageDistance2(x[i] - x0_[i], y[i] - y0_[i], invLx));
     return needsRebuild(worst, n);
 }
 
