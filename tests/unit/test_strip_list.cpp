@@ -1,12 +1,16 @@
 // Neighbour ranges with a skin (StripList): the pairs found equal brute force at build time
-// and after particles moved (less than half the skin), including across the periodic x edge.
+// and after particles moved (less than half the skin), including across the periodic x edge;
+// the ranges trimmed to R; the drift's displacement is the one the rebuild test uses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
 #include <utility>
 
+#include "core/particles.hpp"
+#include "integrate/kick_drift.hpp"
 #include "neighbor/strip_list.hpp"
 
 using namespace rbcsph;
@@ -96,4 +100,44 @@ TEST(StripList, EachRangeStartsAndEndsWithinTheCutoffPlusSkin) {
             ++ranges;
         }
     EXPECT_GT(ranges, 3 * xs.size());  // several strips each (height R/3)
+}
+
+// The step decides on a rebuild from the largest displacement that integrate::kickDrift
+// measures while it moves the particles (no sweep of its own). It must be the displacement
+// the list's own test measures, minimum image across the periodic seam included: a smaller
+// one would keep a list that misses pairs. Here particles drift by up to 0.85 skin, some
+// across the seam (x wraps), from a built list; both measures agree to round-off and give
+// the same decision on either side of the threshold.
+TEST(StripList, TheDriftMeasuresTheDisplacementTheRebuildTestUses) {
+    const Box box{0.0, 1.0, -0.1, 0.6};
+    const Real rc = 0.08, skin = 0.01;
+    std::mt19937 gen(3);
+    std::uniform_real_distribution<Real> ux(0.0, 1.0), uy(-0.1, 0.6), uv(-1.0, 1.0);
+    ParticleSet ps;
+    for (int k = 0; k < 800; ++k) {
+        ParticleInit p;
+        p.r = {k < 20 ? 1.0 - 1e-4 * (k + 1) : ux(gen), uy(gen)};  // 20 right at the seam
+        p.v = {k < 20 ? 1.0 : uv(gen), uv(gen)};                   // moving across it
+        p.rho = 1000;
+        p.mass = 1e-6;
+        p.id = k;
+        ps.add(p);
+    }
+    neighbor::StripList l;
+    ps.permute(l.sortOrder(box, rc, skin, ps.x, ps.y));
+    l.build(box, rc, skin, ps.x, ps.y);
+    // |v| <= sqrt 2: with dt = 0.2 skin nobody moves skin/2; with 0.6 skin the seam particles
+    // (|v| >= 1) do.
+    for (const Real dt : {0.2 * skin, 0.6 * skin}) {
+        ParticleSet moved = ps;
+        const Real d2 = integrate::kickDrift(moved, box, 0.0, dt, l.builtX().data(), l.builtY().data());
+        Real ref = 0;
+        for (std::size_t i = 0; i < moved.size(); ++i) {
+            const Real dx = box.wrapDx(moved.x[i] - l.builtX()[i]), dy = moved.y[i] - l.builtY()[i];
+            ref = std::max(ref, dx * dx + dy * dy);
+        }
+        EXPECT_NEAR(d2, ref, 1e-12 * ref) << "dt " << dt;
+        EXPECT_EQ(l.needsRebuild(d2, moved.size()), l.needsRebuild(moved.x, moved.y)) << "dt " << dt;
+        EXPECT_EQ(l.needsRebuild(d2, moved.size()), dt > 0.5 * skin) << "dt " << dt;
+    }
 }
