@@ -14,7 +14,10 @@ endif()
 
 option(RBCSPH_WERROR "Treat warnings as errors" ON)
 option(RBCSPH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
-option(RBCSPH_NATIVE "Optimise for the build machine (-march=native)" ON)
+# Off by default: the vector kernels are compiled for every SIMD target and chosen at run time
+# (Google Highway, src/simd/target.hpp), so one binary runs the best path of any x86-64 or ARM
+# processor. ON adds -march=native to everything (the binary then runs only on such machines).
+option(RBCSPH_NATIVE "Optimise for the build machine (-march=native)" OFF)
 option(RBCSPH_BUILD_TESTS "Build the test suite" ON)
 option(RBCSPH_BUILD_BENCH "Build the benchmarks" ON)
 
@@ -23,6 +26,7 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(hwy REQUIRED)  # Google Highway (Debian libhwy-dev): one kernel source, every SIMD target
 
 add_library(rbcsph_warnings INTERFACE)
 target_compile_options(rbcsph_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

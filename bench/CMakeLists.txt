@@ -8,4 +8,11 @@ if(benchmark_FOUND)
     target_link_libraries(${name} PRIVATE rbcsph_scenario benchmark::benchmark rbcsph_warnings)
     target_compile_definitions(${name} PRIVATE RBCSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
+  # The prototypes of other pair-loop designs are hand-written AVX-512 (measured on an AVX-512
+  # machine, docs/performance.md): built for it whatever RBCSPH_NATIVE says; run them only there.
+  foreach(name bench_mixed_precision bench_pair_tiles)
+    if(TARGET ${name} AND NOT RBCSPH_SANITIZE)
+      target_compile_options(${name} PRIVATE -mavx512f -mavx512dq -mavx512vl -mavx512bw -mavx2 -mfma)
+    endif()
+  endforeach()
 endif()

@@ -30,7 +30,7 @@
 #if defined(__AVX512F__)
 #include <immintrin.h>
 
-#include "neighbor/batch_avx512.hpp"
+#include "batch_avx512.hpp"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 

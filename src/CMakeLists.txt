@@ -1,14 +1,22 @@
 # Each module is one library built from the .cpp files of its folder; the DEPS lines are the
 # architecture (see ARCHITECTURE.md). A module may include only the modules it lists.
 rbcsph_module(core DEPS fmt::fmt OpenMP::OpenMP_CXX)
-rbcsph_module(io DEPS rbcsph_core tomlplusplus::tomlplusplus)
-rbcsph_module(neighbor DEPS rbcsph_core)
-rbcsph_module(sph DEPS rbcsph_core rbcsph_neighbor)
+# Which SIMD target the kernels run on (chosen once per process at run time). Every file that
+# includes Highway gets the same target policy from here, so that all dispatch tables agree:
+# every attainable target is compiled (the portable fallback too, for the tests), except
+# SSSE3 (SSE4 covers the x86-64 machines that lack AVX2) and SVE (NEON on ARM; a Batch holds
+# at most 8 lanes, SVE's count is only known at run time).
+rbcsph_module(simd DEPS rbcsph_core hwy::hwy)
+target_compile_definitions(rbcsph_simd PUBLIC HWY_COMPILE_ALL_ATTAINABLE
+  "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+rbcsph_module(io DEPS rbcsph_core rbcsph_simd tomlplusplus::tomlplusplus)
+rbcsph_module(neighbor DEPS rbcsph_core rbcsph_simd)
+rbcsph_module(sph DEPS rbcsph_core rbcsph_simd rbcsph_neighbor)
 rbcsph_module(membrane DEPS rbcsph_core NLopt::nlopt)
-rbcsph_module(boundary DEPS rbcsph_core rbcsph_neighbor rbcsph_sph)
+rbcsph_module(boundary DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_sph)
 rbcsph_module(coupling DEPS rbcsph_core rbcsph_membrane)
-rbcsph_module(integrate DEPS rbcsph_core)
-rbcsph_module(sim DEPS rbcsph_core rbcsph_neighbor rbcsph_sph rbcsph_boundary rbcsph_coupling
+rbcsph_module(integrate DEPS rbcsph_core rbcsph_simd)
+rbcsph_module(sim DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_sph rbcsph_boundary rbcsph_coupling
   rbcsph_integrate)
 rbcsph_module(analysis DEPS rbcsph_core rbcsph_membrane)
 rbcsph_module(scenario DEPS rbcsph_sim rbcsph_io rbcsph_analysis rbcsph_membrane)

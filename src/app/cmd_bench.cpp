@@ -29,6 +29,7 @@
 #include "io/run_dir.hpp"
 #include "scenario/benchmark_problems.hpp"
 #include "sim/simulation.hpp"
+#include "simd/target.hpp"
 
 namespace rbcsph::app {
 
@@ -158,8 +159,9 @@ io::Json measure(const std::string& problem, int threads, const BenchArgs& a) {
     j.set("phases", phases);
     j.set("peak_rss_kib", peakRssKiB());
     j.set("peak_rss_bytes_per_particle", static_cast<double>(peakRssKiB()) * 1024.0 / n);
-    std::fprintf(stderr, "%-16s N=%8.0f threads=%d steps=%lld builds=%lld batches=%.2f: %7.3f M particle-steps/s [%.3f-%.3f];%s\n",
-                 problem.c_str(), n, threads, steps, s.neighbourBuilds(),
+    j.set("simd_target", simd::targetName(s.params().simdTarget));
+    std::fprintf(stderr, "%-16s N=%8.0f threads=%d simd=%s steps=%lld builds=%lld batches=%.2f: %7.3f M particle-steps/s [%.3f-%.3f];%s\n",
+                 problem.c_str(), n, threads, simd::targetName(s.params().simdTarget).c_str(), steps, s.neighbourBuilds(),
                  static_cast<double>(s.neighbours().batchTotal()) / n, median(rates) / 1e6,
                  *std::min_element(rates.begin(), rates.end()) / 1e6,
                  *std::max_element(rates.begin(), rates.end()) / 1e6, line.c_str());

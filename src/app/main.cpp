@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "core/build_info.hpp"
 #include "core/error.hpp"
+#include "simd/target.hpp"
 
 namespace {
 /// The error contract is one line on stderr: a message that still holds a line break (from a
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
         return kExitUserError;
     }
     try {
+        // A bad RBCSPH_SIMD is bad input, refused before any command writes anything.
+        simd::chosenTarget();
         return action ? action() : kExitUserError;
     } catch (const UserError& e) {
         std::fprintf(stderr, "rbcsph: error: %s\n", oneLine(e.what()).c_str());

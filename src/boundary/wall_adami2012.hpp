@@ -13,7 +13,9 @@
 
 #include "core/particles.hpp"
 #include "neighbor/cell_list.hpp"
+#include "neighbor/batch_layout.hpp"
 #include "neighbor/strip_list.hpp"
+#include "simd/target.hpp"
 #include "sph/fluid_forces.hpp"
 
 namespace rbcsph::boundary {
@@ -24,22 +26,31 @@ void updateWallsAdami2012(ParticleSet& ps, const neighbor::CellList& cells, cons
 
 /// The same over a StripList valid for the current positions (the Simulation's path). Once per
 /// list build it finds the walls with fluid candidates and packs those candidates into batches
-/// (runs of fluid indices); the other walls get the no-fluid state. Vectorised with AVX-512.
+/// (runs of fluid indices, in the layout of the SIMD target); the other walls get the no-fluid
+/// state. The sums are a vector kernel (boundary/wall_kernels.cpp) on the target's lanes.
 class WallsAdami2012 {
 public:
+    /// `target`: the SIMD target of the vector kernel (0: the process-wide choice).
+    explicit WallsAdami2012(simd::Target target = 0) { setTarget(target); }
     void update(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
                 const std::array<Vec2, kPhaseCount>& bodyForce);
-    /// Run the scalar loop even where the build has the vector one (tests).
+    /// Run the plain scalar loop (the reference, any target) instead of the vector one (tests).
     void useScalarLoop(bool on) noexcept { scalar_ = on; }
+    /// Run the vector kernel on target t (one of simd::availableTargets(); 0: the process-wide choice).
+    void setTarget(simd::Target t);
+    simd::Target target() const noexcept { return target_; }
 
 private:
     void refresh(const ParticleSet& ps, const neighbor::StripList& list);
 
+    simd::Target target_ = 0;
+    neighbor::BatchLayout layout_{};
     std::uint64_t generation_ = ~std::uint64_t{0};
     std::size_t size_ = 0;
     std::vector<std::uint32_t> reached_, alone_;  ///< walls with / without fluid candidates
     std::vector<std::uint32_t> batchStart_;       ///< per reached wall (+ end)
     std::vector<neighbor::StripList::Batch> batches_;
+    neighbor::BatchLayout batchesLayout_{};       ///< the layout batches_ were packed in
     bool scalar_ = false;
 };
 

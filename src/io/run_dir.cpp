@@ -7,6 +7,7 @@
 
 #include "core/build_info.hpp"
 #include "core/error.hpp"
+#include "simd/target.hpp"
 
 namespace rbcsph::io {
 
@@ -50,6 +51,8 @@ Json buildInfoJson(int threads, const std::string& commandLine) {
         .set("compiler", build::kCompiler)
         .set("build_type", build::kBuildType)
         .set("flags", build::kFlags)
+        // The SIMD target the kernels run on (the best this processor has, or RBCSPH_SIMD's).
+        .set("simd_target", simd::targetName(simd::chosenTarget()))
         .set("threads", threads)
         .set("host", std::string(host))
         .set("command", commandLine)

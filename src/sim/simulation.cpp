@@ -10,7 +10,9 @@
 namespace rbcsph::sim {
 
 Simulation::Simulation(SimulationParams params, ParticleSet initial)
-    : params_(params), ps_(std::move(initial)), fluid_(params.fluid) {
+    : params_(params), ps_(std::move(initial)), fluid_(params.fluid, params.simdTarget),
+      walls_(fluid_.target()) {
+    params_.simdTarget = fluid_.target();
     RBCSPH_CHECK_GT(params_.dt, 0.0);
     RBCSPH_CHECK_EQ(ps_.rho0.size(), ps_.size());
     for (std::size_t i = 0; i < ps_.size(); ++i) RBCSPH_CHECK_GT(ps_.rho0[i], 0.0);
@@ -26,6 +28,12 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
     tTerms_ = timers_.slot("membrane+coupling");
     tIntegrate_ = timers_.slot("integration");
     tGuards_ = timers_.slot("guards");
+}
+
+void Simulation::setSimdTarget(simd::Target t) {
+    fluid_.setTarget(t);
+    walls_.setTarget(fluid_.target());
+    params_.simdTarget = fluid_.target();
 }
 
 void Simulation::addForceTerm(std::unique_ptr<ForceTerm> term) { terms_.push_back(std::move(term)); }
@@ -44,7 +52,8 @@ void Simulation::step() {
     {
         ScopedTimer t(timers_, tIntegrate_);
         moved2 = integrate::kickDrift(ps_, params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
-                                      listFits ? list_.builtY().data() : nullptr, params_.wallsMove);
+                                      listFits ? list_.builtY().data() : nullptr, params_.wallsMove,
+                                      params_.simdTarget);
     }
     time_ += dt;
     ++step_;
@@ -64,7 +73,7 @@ void Simulation::step() {
         // The second kick screens the state it leaves in the same pass; only when something
         // fails the screen do the guards' exact checks run (and name the particle).
         ScopedTimer t(timers_, tIntegrate_);
-        screened = integrate::kickAndScreen(ps_, 0.5 * dt, guardScreen());
+        screened = integrate::kickAndScreen(ps_, 0.5 * dt, guardScreen(), params_.simdTarget);
     }
     ScopedTimer t(timers_, tGuards_);
     if (!screened) checkGuards();
@@ -142,24 +151,7 @@ void Simulation::checkGuards() const {
     };
     // Fast pass (vectorised, no branches): is anything wrong at all? The same screen as the
     // step's second kick applies, on the state as it is.
-    {
-        const integrate::StateScreen sc = guardScreen();
-        const Real* __restrict x = ps_.x.data();
-        const Real* __restrict y = ps_.y.data();
-        const Real* __restrict vx = ps_.vx.data();
-        const Real* __restrict vy = ps_.vy.data();
-        const Real* __restrict rho = ps_.rho.data();
-        const Real* __restrict ax = ps_.ax.data();
-        const Real* __restrict ay = ps_.ay.data();
-        const Real* __restrict rho0 = ps_.rho0.data();
-        // One reduction (a Real): 0 if every particle passes, > 0 or NaN otherwise.
-        Real bad = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : bad) firstprivate(sc) if (n >= kParallelMinParticles)
-        for (std::size_t i = 0; i < n; ++i) {
-            bad += sc.rejects(x[i], y[i], vx[i], vy[i], ax[i], ay[i], rho[i], rho0[i]);
-        }
-        if (bad == 0) return;
-    }
+    if (integrate::passesScreen(ps_, guardScreen(), params_.simdTarget)) return;
     // First offending particle (smallest index) for a deterministic message.
     std::size_t i = 0;
     int kind = 0;

@@ -16,6 +16,7 @@
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
+#include "simd/target.hpp"
 #include "sph/fluid_forces.hpp"
 
 namespace rbcsph::sim {
@@ -38,6 +39,9 @@ struct SimulationParams {
     /// x), or stay in place and carry it as the surface velocity of a body that slides along
     /// itself (a spinning circle, walls of any shape).
     bool wallsMove = true;
+    /// The SIMD target of the vector kernels (one of simd::availableTargets(); 0: the
+    /// process-wide choice, simd::chosenTarget(): the best one, or RBCSPH_SIMD's).
+    simd::Target simdTarget = 0;
 };
 
 class Simulation {
@@ -45,6 +49,9 @@ public:
     Simulation(SimulationParams params, ParticleSet initial);
 
     void addForceTerm(std::unique_ptr<ForceTerm> term);
+    /// Run the vector kernels on SIMD target t from the next step on (one of
+    /// simd::availableTargets(); 0: the process-wide choice). Tests compare targets with it.
+    void setSimdTarget(simd::Target t);
     const std::vector<std::unique_ptr<ForceTerm>>& forceTerms() const noexcept { return terms_; }
     /// Compute pressures, wall states and accelerations of the initial state (a^0).
     void initialise();

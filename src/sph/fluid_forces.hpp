@@ -16,11 +16,17 @@
 #include <vector>
 
 #include "core/particles.hpp"
+#include "neighbor/batch_layout.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
+#include "simd/target.hpp"
 #include "sph/eos.hpp"
 #include "sph/kernel.hpp"
 #include "sph/repulsion_monaghan1994.hpp"
+
+namespace rbcsph::sph::kernels {
+struct FluidKernels;
+}
 
 namespace rbcsph::sph {
 
@@ -51,10 +57,16 @@ struct FluidParams {
 
 class FluidForces {
 public:
-    explicit FluidForces(FluidParams params);
+    /// `target`: the SIMD target of the vector kernels (0: the process-wide choice,
+    /// simd::chosenTarget()).
+    explicit FluidForces(FluidParams params, simd::Target target = 0);
 
     const FluidParams& params() const noexcept { return params_; }
     const CubicSpline2D& kernel() const noexcept { return kernel_; }
+    /// Run the vector kernels on target t (one of simd::availableTargets(); 0: the process-wide
+    /// choice) from the next call on.
+    void setTarget(simd::Target t);
+    simd::Target target() const noexcept { return target_; }
 
     /// p from the EOS (with each particle's rho0) for every non-wall particle.
     void computePressure(ParticleSet& ps) const;
@@ -64,29 +76,37 @@ public:
     void computeRates(ParticleSet& ps, const neighbor::CellList& cells);
     /// The same sums over a StripList's half list (the Simulation's path), plus the body-force
     /// acceleration per phase (m/s^2) on non-wall particles: per-particle quantities once, then
-    /// a branch-free loop over the list's 8-lane batches (AVX-512 where the build has it: square root
-    /// and divisions by hardware estimates refined by two Newton steps, i.e. to round-off),
-    /// each pair once. Precondition: the list is valid for the current positions (no particle
-    /// moved more than skin/2 since its build) with cutoff >= 2h.
+    /// a branch-free vector loop over the list's batches (sph/fluid_kernels.cpp, on the target's
+    /// lanes: square root and divisions by hardware estimates refined by Newton steps, i.e. to
+    /// round-off), each pair once. Precondition: the list is valid for the current positions
+    /// (no particle moved more than skin/2 since its build) with cutoff >= 2h.
     void computeRates(ParticleSet& ps, const neighbor::StripList& list,
                       const std::array<Vec2, kPhaseCount>& bodyForce = {});
-    /// Run the scalar pair loop even where the build has the vector one (tests, benchmarks).
+    /// Run the plain scalar pair loop (the reference with the vector loop's lanes, any target)
+    /// instead of the vector one (tests, benchmarks).
     void useScalarPairLoop(bool on) noexcept { scalarPairLoop_ = on; }
 
 private:
-    /// What depends only on the list (and the phases): pairFlags_, blockWork_.
+    /// What depends only on the list, the phases and the target: pairFlags_, the batches in the
+    /// target's layout, blockWork_.
     void refreshListCache(const ParticleSet& ps, const neighbor::StripList& list);
 
     FluidParams params_;
     CubicSpline2D kernel_;
+    simd::Target target_ = 0;
+    const kernels::FluidKernels* kernels_ = nullptr;
     std::vector<Real> pOverRho2_, invRho_;
     std::vector<Real> muIr_;  // the StripList path: mu/rho per particle
-    // Per particle, per list build: which variant of the pair loop its candidates need.
-    static constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4, kUniform = 8;
+    // Per particle, per list build: which variant of the pair loop its candidates need
+    // (kernels::kWrap | kRep | kWalls | kUniform).
     std::vector<std::uint8_t> pairFlags_;
+    // The half list in the target's layout, where it is not the list's own (8 lanes, masked).
+    neighbor::PackedBatches packed_;
+    bool ownBatches_ = false;
     // Per block of the list: its batches + 1, the work the threads share out.
     std::vector<std::size_t> blockWork_;
     std::uint64_t flagsGeneration_ = ~std::uint64_t{0};
+    neighbor::BatchLayout cacheLayout_{};
     bool scalarPairLoop_ = false;
 };
 

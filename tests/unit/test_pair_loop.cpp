@@ -1,10 +1,12 @@
 // The half list (Newton's third law) and the pair loop over it, and the wall update over the
 // StripList (Adami 2012, only the walls with fluid in reach) against its cell-list reference. The half list holds each pair
 // of the full list exactly once, with j > i, and a particle of block b only meets blocks b and
-// b + 1 (what makes the two-colour parallel loop race-free). The rates over it, vector and
-// scalar kernels, equal the cell-list loop (each i gathering its own neighbours: the plain
-// formula of sph/fluid_forces.hpp) in a disordered four-phase state with moving walls,
-// repulsion between phases of different masses and particles across the periodic seam.
+// b + 1 (what makes the two-colour parallel loop race-free). The rates over it, the vector
+// kernels of every SIMD target this machine can run (simd::availableTargets(): e.g. AVX3,
+// AVX2, SSE4 and the portable fallback on an AVX-512 machine) and the scalar loop, equal the
+// cell-list loop (each i gathering its own neighbours: the plain formula of
+// sph/fluid_forces.hpp) in a disordered four-phase state with moving walls, repulsion between
+// phases of different masses and particles across the periodic seam.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +20,7 @@
 #include "boundary/wall_adami2012.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
+#include "simd/target.hpp"
 #include "sph/fluid_forces.hpp"
 
 using namespace rbcsph;
@@ -144,13 +147,17 @@ TEST(HalfList, RatesEqualTheGatherOverTheCellList) {
 
     ParticleSet ref = m.ps;
     ff.computeRates(ref, cells);
-    for (bool scalar : {false, true}) {
-        ParticleSet got = m.ps;
-        ff.useScalarPairLoop(scalar);
-        ff.computeRates(got, l);
-        expectSameFields(ref, got, {&ParticleSet::drho, &ParticleSet::ax, &ParticleSet::ay},
-                         scalar ? "scalar loop" : "vector loop");
-    }
+    const std::vector<simd::Target> targets = simd::availableTargets();
+    ASSERT_GE(targets.size(), 2u) << "a vector target and the portable fallback at least";
+    for (simd::Target t : targets)
+        for (bool scalar : {false, true}) {
+            ParticleSet got = m.ps;
+            ff.setTarget(t);
+            ff.useScalarPairLoop(scalar);
+            ff.computeRates(got, l);
+            expectSameFields(ref, got, {&ParticleSet::drho, &ParticleSet::ax, &ParticleSet::ay},
+                             (scalar ? "scalar loop over the batches of " : "vector loop of ") + simd::targetName(t));
+        }
 }
 
 TEST(HalfList, WallStateEqualsTheGatherOverTheCellList) {
@@ -165,14 +172,15 @@ TEST(HalfList, WallStateEqualsTheGatherOverTheCellList) {
     ParticleSet ref = m.ps;
     boundary::updateWallsAdami2012(ref, cells, ff, g);
     std::size_t reached = 0, alone = 0;
-    for (bool scalar : {false, true}) {
-        ParticleSet got = m.ps;
-        boundary::WallsAdami2012 walls;
-        walls.useScalarLoop(scalar);
-        walls.update(got, l, ff, g);
-        expectSameFields(ref, got, {&ParticleSet::p, &ParticleSet::rho, &ParticleSet::wvx, &ParticleSet::wvy},
-                         scalar ? "scalar loop" : "vector loop");
-    }
+    for (simd::Target t : simd::availableTargets())
+        for (bool scalar : {false, true}) {
+            ParticleSet got = m.ps;
+            boundary::WallsAdami2012 walls(t);
+            walls.useScalarLoop(scalar);
+            walls.update(got, l, ff, g);
+            expectSameFields(ref, got, {&ParticleSet::p, &ParticleSet::rho, &ParticleSet::wvx, &ParticleSet::wvy},
+                             (scalar ? "scalar loop over the batches of " : "vector loop of ") + simd::targetName(t));
+        }
     for (std::size_t i = 0; i < ref.size(); ++i)
         if (ref.phase[i] == static_cast<std::int32_t>(Phase::Wall)) (ref.wvx[i] == ref.vx[i] ? alone : reached)++;
     // Both kinds of wall state are in the test: with fluid within the support and without.

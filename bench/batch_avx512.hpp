@@ -1,8 +1,10 @@
 #pragma once
-/// \file AVX-512 access to the lanes of a StripList::Batch (only in builds with AVX-512): each
-/// array is read with two masked loads (the lanes of the first run, then those of the second)
-/// and written back with two masked stores; and 1/sqrt to round-off. Shared by the loops that
-/// run over batches (sph/fluid_forces.cpp, boundary/wall_adami2012.cpp).
+/// \file AVX-512 access to the lanes of a StripList::Batch, for the measured prototypes of
+/// bench/ (bench_mixed_precision.cpp, bench_pair_tiles.cpp; compiled with AVX-512 flags, see
+/// bench/CMakeLists.txt): each array is read with two masked loads (the lanes of the first run,
+/// then those of the second) and written back with two masked stores; and 1/sqrt to round-off.
+/// The program's own kernels reach a batch's lanes through neighbor/batch_lanes-inl.hpp
+/// (Highway, every target); this is the hand-written AVX-512 form they replaced.
 #if defined(__AVX512F__)
 #include <immintrin.h>
 

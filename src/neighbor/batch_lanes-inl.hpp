@@ -1,0 +1,132 @@
+// Per-target include guard (Highway's convention for headers compiled once per target: this
+// file is included again for each target by hwy/foreach_target.h in the kernels' files).
+#if defined(RBCSPH_NEIGHBOR_BATCH_LANES_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef RBCSPH_NEIGHBOR_BATCH_LANES_INL_H_
+#undef RBCSPH_NEIGHBOR_BATCH_LANES_INL_H_
+#else
+#define RBCSPH_NEIGHBOR_BATCH_LANES_INL_H_
+#endif
+/// \file The lanes of a StripList::Batch as one vector of the current Highway target (the
+/// loops that run over batches: sph/fluid_kernels.cpp, boundary/wall_kernels.cpp). A batch of
+/// `kLayout.lanes` lanes is one vector of doubles: lane k holds index lo + k (bit k of loMask)
+/// or hiBase + k (bit k of hiMask). Only this file knows how a target reads and writes them:
+/// - AVX-512 and AVX2 have masked loads and stores that touch only the lanes of the mask: two
+///   of each per array (hiBase may lie below 0: the pointer is formed as an integer, and only
+///   lanes at or above 0 are ever touched);
+/// - the others (SSE4, NEON, the portable fallback) read whole vectors from batches placed in
+///   bounds (neighbor/batch_layout.hpp) and write j's shares lane by lane, so that no lane
+///   outside the mask is ever written (another thread may own it).
+#include <hwy/highway.h>
+
+#include <cstdint>
+
+#include "core/types.hpp"
+#include "neighbor/batch_layout.hpp"
+#include "neighbor/strip_list.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace rbcsph::neighbor::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+/// Vectors of doubles as the kernels use them: the target's full width, at most 8 lanes (a
+/// Batch's masks are 8 bits).
+using DReal = hn::CappedTag<Real, 8>;
+using VReal = hn::Vec<DReal>;
+using MReal = hn::Mask<DReal>;
+/// The phases of a batch's lanes: int32 in memory, widened to 64 bits to match the doubles.
+using DPhase32 = hn::Rebind<std::int32_t, DReal>;
+using DPhase = hn::Rebind<std::int64_t, DReal>;
+using VPhase = hn::Vec<DPhase>;
+
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
+inline constexpr bool kMaskedMemory = true;
+#else
+inline constexpr bool kMaskedMemory = false;
+#endif
+/// How this target's batches are packed.
+inline constexpr BatchLayout kLayout{static_cast<std::uint32_t>(hn::MaxLanes(DReal())), !kMaskedMemory};
+
+class BatchLanes {
+public:
+    explicit BatchLanes(const StripList::Batch& b) noexcept
+        : lo_(b.lo), hiBase_(b.hiBase), loBits_(b.loMask), hiBits_(b.hiMask),
+          loM_(maskOf(DReal(), b.loMask)), hiM_(maskOf(DReal(), b.hiMask)) {}
+    /// The lanes in use.
+    MReal mask() const noexcept { return hn::Or(loM_, hiM_); }
+    /// Lane k = p[index(k)] for the lanes of mask() (any finite value of p or 0 elsewhere).
+    VReal load(const Real* p) const noexcept {
+        const DReal d;
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+        // One merging masked load for the second run instead of a load and a blend.
+        if constexpr (hn::MaxLanes(DReal()) == 8)
+            return VReal{_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(loBits_, p + lo_), hiBits_, hi(p))};
+#endif
+        if constexpr (kMaskedMemory) return hn::IfThenElse(hiM_, hn::MaskedLoad(hiM_, d, hi(p)), hn::MaskedLoad(loM_, d, p + lo_));
+        else return hn::IfThenElse(hiM_, hn::LoadU(d, hi(p)), hn::LoadU(d, p + lo_));
+    }
+    /// The same for the lanes in `m` (a subset of mask()), `src` elsewhere.
+    VReal load(const Real* p, MReal m, VReal src) const noexcept {
+        return hn::IfThenElse(m, load(p), src);
+    }
+    /// The phases of the lanes (0, a valid phase, off the mask).
+    VPhase loadPhase(const std::int32_t* p) const noexcept {
+        const DPhase32 d32;
+        if constexpr (kMaskedMemory) {
+            const auto first = hn::MaskedLoad(maskOf(d32, loBits_), d32, p + lo_);
+            const auto second = hn::MaskedLoad(maskOf(d32, hiBits_), d32, hi(p));
+            return hn::PromoteTo(DPhase(), hn::Or(first, second));
+        } else {
+            const auto ph = hn::PromoteTo(DPhase(), hn::IfThenElse(maskOf(d32, hiBits_), hn::LoadU(d32, hi(p)),
+                                                                    hn::LoadU(d32, p + lo_)));
+            return hn::IfThenElseZero(hn::RebindMask(DPhase(), mask()), ph);
+        }
+    }
+    /// p[index(k)] += v lane k, for the lanes in `m` (a subset of mask()).
+    void addTo(Real* p, VReal v, MReal m) const noexcept { update<false>(p, v, m); }
+    /// p[index(k)] -= v lane k, for the lanes in `m`.
+    void subtractFrom(Real* p, VReal v, MReal m) const noexcept { update<true>(p, v, m); }
+
+private:
+    template <class D>
+    static hn::Mask<D> maskOf(D d, std::uint8_t bits) noexcept {
+        return hn::LoadMaskBits(d, &bits);
+    }
+    /// p + hiBase, formed as an integer (hiBase may lie a few below 0).
+    template <class T>
+    T* hi(T* p) const noexcept {
+        return reinterpret_cast<T*>(reinterpret_cast<std::intptr_t>(p) +
+                                    static_cast<std::intptr_t>(hiBase_) * static_cast<std::intptr_t>(sizeof(T)));
+    }
+    template <bool Subtract>
+    void update(Real* p, VReal v, MReal m) const noexcept {
+        const DReal d;
+        if constexpr (kMaskedMemory) {
+            auto op = [](VReal a, VReal b) { return Subtract ? hn::Sub(a, b) : hn::Add(a, b); };
+            const MReal mlo = hn::And(m, loM_), mhi = hn::And(m, hiM_);
+            hn::BlendedStore(op(hn::MaskedLoad(mlo, d, p + lo_), v), mlo, d, p + lo_);
+            hn::BlendedStore(op(hn::MaskedLoad(mhi, d, hi(p)), v), mhi, d, hi(p));
+        } else {
+            // Lane by lane: the same operation, so the same rounding, as a vector one.
+            constexpr std::size_t kN = hn::MaxLanes(DReal());
+            alignas(64) Real lanes[kN];
+            hn::Store(v, d, lanes);
+            alignas(8) std::uint8_t bits[8] = {};
+            hn::StoreMaskBits(d, m, bits);
+            for (std::uint32_t k = 0; k < kN; ++k) {
+                if (!(bits[0] >> k & 1u)) continue;
+                Real& t = p[(loBits_ >> k & 1u) ? lo_ + k : static_cast<std::uint32_t>(hiBase_ + static_cast<std::int32_t>(k))];
+                t = Subtract ? t - lanes[k] : t + lanes[k];
+            }
+        }
+    }
+
+    std::uint32_t lo_;
+    std::int32_t hiBase_;
+    std::uint8_t loBits_, hiBits_;
+    MReal loM_, hiM_;
+};
+
+}  // namespace rbcsph::neighbor::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // per-target include guard

@@ -1,0 +1,35 @@
+#pragma once
+/// \file Per-particle passes shared out between threads in fixed chunks: the kernels run whole
+/// vectors from a chunk's start and the last particles one lane at a time, so with chunks of a
+/// fixed size (a multiple of every target's lanes) each particle is computed by the same
+/// instructions whatever the thread count (results bit-identical between thread counts).
+#include <algorithm>
+#include <cstddef>
+
+#include "core/types.hpp"
+
+namespace rbcsph::simd {
+
+/// Particles per chunk: a multiple of the widest vector (8 doubles); 512 particles' dozen
+/// arrays (~50 kB) stay in a core's L2 between two kernels run on the same chunk.
+inline constexpr std::size_t kChunk = 512;
+
+inline std::size_t chunkCount(std::size_t n) noexcept { return (n + kChunk - 1) / kChunk; }
+
+/// f(begin, end) for each chunk of [0, n), as an orphaned `omp for` (work-shared inside a
+/// parallel region, all chunks on the calling thread outside one).
+template <class F>
+void forChunks(std::size_t n, F&& f) {
+    const std::size_t chunks = chunkCount(n);
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) f(c * kChunk, std::min(n, (c + 1) * kChunk));
+}
+
+/// The same in a parallel region of its own (when n >= kParallelMinParticles).
+template <class F>
+void parallelChunks(std::size_t n, F&& f) {
+#pragma omp parallel if (n >= kParallelMinParticles)
+    forChunks(n, f);
+}
+
+}  // namespace rbcsph::simd
