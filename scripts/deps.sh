@@ -6,6 +6,7 @@ set -euo pipefail
 RBCSPH_PACKAGES=(
   g++ cmake make pkg-config git
   libtomlplusplus-dev libcli11-dev libfmt-dev libnlopt-cxx-dev   # config, CLI, formatting, minimiser
+  libhwy-dev                                                    # Google Highway: one SIMD kernel source, every target
   libgtest-dev libbenchmark-dev                                 # tests and benchmarks
   python3-matplotlib python3-numpy python3-vtk9                 # figures; VTK reader for output tests
 )

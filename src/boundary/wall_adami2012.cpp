@@ -1,5 +1,6 @@
 #include "boundary/wall_adami2012.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "boundary/wall_kernels.hpp"
@@ -44,6 +45,7 @@ void WallsAdami2012::refresh(const ParticleSet& ps, const neighbor::StripList& l
     alone_.clear();
     batchStart_.assign(1, 0);
     batches_.clear();
+    wrap_.clear();
     std::vector<neighbor::StripList::Range> runs;
     for (std::size_t w = 0; w < n; ++w) {
         if (ps.phase[w] != wall) continue;
@@ -62,6 +64,7 @@ void WallsAdami2012::refresh(const ParticleSet& ps, const neighbor::StripList& l
             continue;
         }
         reached_.push_back(static_cast<std::uint32_t>(w));
+        wrap_.push_back(list.nearEdge(w) ? 1 : 0);
         neighbor::packRunsFor(layout_, runs.data(), runs.size(), static_cast<std::uint32_t>(n),
                               [&](const neighbor::StripList::Batch& bt) { batches_.push_back(bt); });
         batchStart_.push_back(static_cast<std::uint32_t>(batches_.size()));
@@ -103,38 +106,71 @@ void wallSumsScalar(const ParticleSet& ps, std::size_t w, const neighbor::StripL
 
 }  // namespace
 
-void WallsAdami2012::update(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
-                            const std::array<Vec2, kPhaseCount>& bodyForce) {
+void WallsAdami2012::prepareList(const ParticleSet& ps, const neighbor::StripList& list) {
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     if (generation_ != list.generation() || size_ != ps.size() || batchesLayout_ != layout_) refresh(ps, list);
+    sums_.resize(reached_.size());
+}
+
+void WallsAdami2012::updateChunk(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                                 const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t c) {
     const auto& kern = fluid.kernel();
     const auto& eos = fluid.params().eos;
     const Real rc = list.cutoff() < kern.support() ? list.cutoff() : kern.support();
     const Real lx = list.box().lx();
-    kernels::WallInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), ps.p.data(), ps.rho.data(),
-                           ps.phase.data(), rc * rc, lx, list.box().invLxImage(), kern, {}, {}};
-    for (std::size_t a = 0; a < kPhaseCount; ++a) {
-        in.gx[a] = bodyForce[a].x;
-        in.gy[a] = bodyForce[a].y;
-    }
-    const kernels::WallKernel sums = kernels::wallKernels(target_).sums;
-    const std::size_t m = reached_.size();
-    const bool scalar = scalar_;
-#pragma omp parallel for schedule(static) if (ps.size() >= kParallelMinParticles)
-    for (std::size_t k = 0; k < m; ++k) {
-        const std::size_t w = reached_[k];
-        const auto* bt = batches_.data() + batchStart_[k];
-        const std::uint32_t nb = batchStart_[k + 1] - batchStart_[k];
-        kernels::WallSums s;
-        if (!scalar) {
-            s = sums(in, w, bt, nb, list.nearEdge(w));
-        } else {
-            if (list.nearEdge(w)) wallSumsScalar<true>(ps, w, bt, nb, rc * rc, lx, kern, bodyForce, s.w, s.vx, s.vy, s.p);
+    const std::size_t kb = c * kWallChunk, ke = std::min(reached_.size(), kb + kWallChunk);
+    kernels::WallSums* out = sums_.data();
+    if (!scalar_) {
+        kernels::WallInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), ps.p.data(), ps.rho.data(),
+                               ps.phase.data(), rc * rc, lx, list.box().invLxImage(), kern, {}, {}};
+        for (std::size_t a = 0; a < kPhaseCount; ++a) {
+            in.gx[a] = bodyForce[a].x;
+            in.gy[a] = bodyForce[a].y;
+        }
+        const kernels::WallBatches wb{reached_.data(), batchStart_.data(), batches_.data(), wrap_.data()};
+        kernels::wallKernels(target_).sums(in, wb, kb, ke, out);
+    } else {
+        for (std::size_t k = kb; k < ke; ++k) {
+            const std::size_t w = reached_[k];
+            const auto* bt = batches_.data() + batchStart_[k];
+            const std::uint32_t nb = batchStart_[k + 1] - batchStart_[k];
+            kernels::WallSums& s = out[k];
+            s = {};
+            if (wrap_[k]) wallSumsScalar<true>(ps, w, bt, nb, rc * rc, lx, kern, bodyForce, s.w, s.vx, s.vy, s.p);
             else wallSumsScalar<false>(ps, w, bt, nb, rc * rc, lx, kern, bodyForce, s.w, s.vx, s.vy, s.p);
         }
-        setWallState(ps, w, s.w, s.vx, s.vy, s.p, eos);
     }
-    for (std::uint32_t w : alone_) setWallState(ps, w, 0, 0, 0, 0, eos);
+    for (std::size_t k = kb; k < ke; ++k) setWallState(ps, reached_[k], out[k].w, out[k].vx, out[k].vy, out[k].p, eos);
+}
+
+void WallsAdami2012::update(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                            const std::array<Vec2, kPhaseCount>& bodyForce) {
+    prepareList(ps, list);
+    const std::size_t chunks = (reached_.size() + kWallChunk - 1) / kWallChunk;
+#pragma omp parallel for schedule(static) if (ps.size() >= kParallelMinParticles)
+    for (std::size_t c = 0; c < chunks; ++c) updateChunk(ps, list, fluid, bodyForce, c);
+    for (std::uint32_t w : alone_) setWallState(ps, w, 0, 0, 0, 0, fluid.params().eos);
+}
+
+void WallsAdami2012::updateShared(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,
+                                  const std::array<Vec2, kPhaseCount>& bodyForce) {
+    RBCSPH_CHECK(generation_ == list.generation() && size_ == ps.size() && sums_.size() == reached_.size());
+    const std::size_t chunks = (reached_.size() + kWallChunk - 1) / kWallChunk;
+#pragma omp for schedule(static) nowait
+    for (std::size_t c = 0; c < chunks; ++c) {
+        updateChunk(ps, list, fluid, bodyForce, c);
+        // The pair loop's per-particle quantities of the walls just updated (one lane each:
+        // the same operations, so the same values, as in a vector).
+        const std::size_t kb = c * kWallChunk, ke = std::min(reached_.size(), kb + kWallChunk);
+        for (std::size_t k = kb; k < ke; ++k) fluid.prepareRange(ps, bodyForce, false, reached_[k], reached_[k] + 1);
+    }
+    // The walls out of the fluid's reach take the no-fluid state.
+    const std::size_t m = alone_.size();
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < m; ++k) {
+        setWallState(ps, alone_[k], 0, 0, 0, 0, fluid.params().eos);
+        fluid.prepareRange(ps, bodyForce, false, alone_[k], alone_[k] + 1);
+    }
 }
 
 namespace {

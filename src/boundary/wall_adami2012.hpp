@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "boundary/wall_kernels.hpp"
 #include "core/particles.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/batch_layout.hpp"
@@ -34,6 +35,16 @@ public:
     explicit WallsAdami2012(simd::Target target = 0) { setTarget(target); }
     void update(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
                 const std::array<Vec2, kPhaseCount>& bodyForce);
+    /// update in its pieces, for a caller that runs them inside a parallel region of its own
+    /// (Simulation::step) or serially. Serially, after each build of the list (or a change of
+    /// the particles or the target): the walls with fluid in reach and their batches; nothing
+    /// if current.
+    void prepareList(const ParticleSet& ps, const neighbor::StripList& list);
+    /// The update as orphaned `omp for`s (called by every thread of the region; a barrier at
+    /// its end), and each updated wall's per-particle quantities of the pair loop refreshed
+    /// (fluid.prepareRange). Precondition: prepareList.
+    void updateShared(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,
+                      const std::array<Vec2, kPhaseCount>& bodyForce);
     /// Run the plain scalar loop (the reference, any target) instead of the vector one (tests).
     void useScalarLoop(bool on) noexcept { scalar_ = on; }
     /// Run the vector kernel on target t (one of simd::availableTargets(); 0: the process-wide choice).
@@ -42,6 +53,10 @@ public:
 
 private:
     void refresh(const ParticleSet& ps, const neighbor::StripList& list);
+    /// The walls of chunk c of reached_ (kWallChunk walls).
+    void updateChunk(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                     const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t c);
+    static constexpr std::size_t kWallChunk = 64;  ///< walls per call of the vector kernel
 
     simd::Target target_ = 0;
     neighbor::BatchLayout layout_{};
@@ -49,8 +64,10 @@ private:
     std::size_t size_ = 0;
     std::vector<std::uint32_t> reached_, alone_;  ///< walls with / without fluid candidates
     std::vector<std::uint32_t> batchStart_;       ///< per reached wall (+ end)
+    std::vector<std::uint8_t> wrap_;              ///< per reached wall: near the periodic edge
     std::vector<neighbor::StripList::Batch> batches_;
     neighbor::BatchLayout batchesLayout_{};       ///< the layout batches_ were packed in
+    std::vector<kernels::WallSums> sums_;         ///< per reached wall, this update's
     bool scalar_ = false;
 };
 

@@ -20,36 +20,43 @@ using neighbor::HWY_NAMESPACE::VReal;
 using simd::HWY_NAMESPACE::PhaseTable;
 static_assert(kPhaseCount == 4, "PhaseTable holds 4 phases");
 
+/// The constants of the sums, set up once per call.
+struct Constants {
+    VReal rc2, invH, sigma, one, two, threeHalves, c075, c025, zero, lx, invLx;
+    PhaseTable<DReal> gx, gy;
+    explicit Constants(const WallInputs& in)
+        : rc2(hn::Set(DReal(), in.rc2)), invH(hn::Set(DReal(), in.kernel.invH)), sigma(hn::Set(DReal(), in.kernel.sigma)),
+          one(hn::Set(DReal(), 1.0)), two(hn::Set(DReal(), 2.0)), threeHalves(hn::Set(DReal(), 1.5)),
+          c075(hn::Set(DReal(), 0.75)), c025(hn::Set(DReal(), 0.25)), zero(hn::Zero(DReal())),
+          lx(hn::Set(DReal(), in.lx)), invLx(hn::Set(DReal(), in.invLx)), gx(DReal(), in.gx), gy(DReal(), in.gy) {}
+};
+
 /// The four sums of wall w, the target's lanes at a time (boundary/wall_kernels.hpp).
 template <bool Wrap>
-WallSums sumsOf(const WallInputs& in, std::size_t w, const neighbor::StripList::Batch* bt, std::uint32_t nb) {
+WallSums sumsOf(const Constants& c, const WallInputs& in, std::size_t w, const neighbor::StripList::Batch* bt,
+                std::uint32_t nb) {
     const DReal d;
-    const sph::CubicSpline2D& k = in.kernel;
-    const VReal xw = hn::Set(d, in.x[w]), yw = hn::Set(d, in.y[w]), rc2 = hn::Set(d, in.rc2),
-                invH = hn::Set(d, k.invH), sigma = hn::Set(d, k.sigma), one = hn::Set(d, 1.0), two = hn::Set(d, 2.0),
-                threeHalves = hn::Set(d, 1.5), c075 = hn::Set(d, 0.75), c025 = hn::Set(d, 0.25), zero = hn::Zero(d),
-                lx = hn::Set(d, in.lx), invLx = hn::Set(d, in.invLx);
-    const PhaseTable<DReal> gxTab(d, in.gx), gyTab(d, in.gy);
-    VReal aw = zero, avx = zero, avy = zero, ap = zero;
+    const VReal xw = hn::Set(d, in.x[w]), yw = hn::Set(d, in.y[w]);
+    VReal aw = c.zero, avx = c.zero, avy = c.zero, ap = c.zero;
     for (std::uint32_t b = 0; b < nb; ++b) {
         const BatchLanes bl(bt[b]);
         VReal dx = hn::Sub(xw, bl.load(in.x));
-        if constexpr (Wrap) dx = hn::NegMulAdd(lx, hn::Round(hn::Mul(dx, invLx)), dx);
+        if constexpr (Wrap) dx = hn::NegMulAdd(c.lx, hn::Round(hn::Mul(dx, c.invLx)), dx);
         const VReal dy = hn::Sub(yw, bl.load(in.y));
         const VReal r2raw = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
-        const MReal near = hn::And(bl.mask(), hn::And(hn::Lt(r2raw, rc2), hn::Gt(r2raw, zero)));
+        const MReal near = bl.within(r2raw, c.zero, c.rc2);
         if (hn::AllFalse(d, near)) continue;
-        const VReal r2 = hn::IfThenElse(near, r2raw, one);
+        const VReal r2 = hn::IfThenElse(near, r2raw, c.one);
         const VReal ir = simd::HWY_NAMESPACE::reciprocalSqrt(d, r2);
-        const VReal q = hn::Mul(hn::Mul(r2, ir), invH);
-        const VReal t = hn::Sub(two, q);
+        const VReal q = hn::Mul(hn::Mul(r2, ir), c.invH);
+        const VReal t = hn::Sub(c.two, q);
         // W = sigma (1 - 1.5 q^2 + 0.75 q^3) for q < 1, sigma 0.25 (2 - q)^3 beyond.
         const VReal q2 = hn::Mul(q, q);
-        const VReal inner = hn::MulAdd(q2, hn::MulSub(c075, q, threeHalves), one);
-        const VReal outer = hn::Mul(c025, hn::Mul(t, hn::Mul(t, t)));
-        const VReal W = hn::Mul(sigma, hn::IfThenElse(hn::Lt(q, one), inner, outer));
+        const VReal inner = hn::MulAdd(q2, hn::MulSub(c.c075, q, c.threeHalves), c.one);
+        const VReal outer = hn::Mul(c.c025, hn::Mul(t, hn::Mul(t, t)));
+        const VReal W = hn::Mul(c.sigma, hn::IfThenElse(hn::Lt(q, c.one), inner, outer));
         const auto ph = bl.loadPhase(in.phase);
-        const VReal gx = gxTab(d, ph), gy = gyTab(d, ph);
+        const VReal gx = c.gx(d, ph), gy = c.gy(d, ph);
         const VReal pg = hn::MulAdd(bl.load(in.rho), hn::MulAdd(gx, dx, hn::Mul(gy, dy)), bl.load(in.p));
         aw = hn::IfThenElse(near, hn::Add(aw, W), aw);
         avx = hn::IfThenElse(near, hn::MulAdd(bl.load(in.vx), W, avx), avx);
@@ -60,8 +67,13 @@ WallSums sumsOf(const WallInputs& in, std::size_t w, const neighbor::StripList::
             hn::GetLane(hn::SumOfLanes(d, ap))};
 }
 
-WallSums sums(const WallInputs& in, std::size_t w, const neighbor::StripList::Batch* bt, std::uint32_t nb, bool wrap) {
-    return wrap ? sumsOf<true>(in, w, bt, nb) : sumsOf<false>(in, w, bt, nb);
+void sums(const WallInputs& in, const WallBatches& wb, std::size_t begin, std::size_t end, WallSums* out) {
+    const Constants c(in);
+    for (std::size_t k = begin; k < end; ++k) {
+        const auto* bt = wb.batches + wb.start[k];
+        const std::uint32_t nb = wb.start[k + 1] - wb.start[k];
+        out[k] = wb.wrap[k] ? sumsOf<true>(c, in, wb.walls[k], bt, nb) : sumsOf<false>(c, in, wb.walls[k], bt, nb);
+    }
 }
 
 const WallKernels* targetKernels() {

@@ -26,8 +26,16 @@ struct WallInputs {
 struct WallSums {
     Real w = 0, vx = 0, vy = 0, p = 0;
 };
-using WallKernel = WallSums (*)(const WallInputs&, std::size_t w, const neighbor::StripList::Batch* bt,
-                                std::uint32_t nb, bool wrap);
+/// The walls whose sums are wanted: wall k is particle walls[k], its batches are
+/// batches[start[k], start[k + 1]), and its distances take the periodic image if wrap[k].
+struct WallBatches {
+    const std::uint32_t* walls;
+    const std::uint32_t* start;
+    const neighbor::StripList::Batch* batches;
+    const std::uint8_t* wrap;
+};
+/// out[k] = the sums of wall k, for k in [begin, end).
+using WallKernel = void (*)(const WallInputs&, const WallBatches&, std::size_t begin, std::size_t end, WallSums* out);
 
 struct WallKernels {
     neighbor::BatchLayout layout;

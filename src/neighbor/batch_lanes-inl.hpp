@@ -50,20 +50,20 @@ class BatchLanes {
 public:
     explicit BatchLanes(const StripList::Batch& b) noexcept
         : lo_(b.lo), hiBase_(b.hiBase), loBits_(b.loMask), hiBits_(b.hiMask),
-          loM_(maskOf(DReal(), b.loMask)), hiM_(maskOf(DReal(), b.hiMask)) {}
+          loM_(maskOf(DReal(), b.loMask)), hiM_(maskOf(DReal(), b.hiMask)), m_(maskOf(DReal(), b.mask())) {}
     /// The lanes in use.
-    MReal mask() const noexcept { return hn::Or(loM_, hiM_); }
-    /// Lane k = p[index(k)] for the lanes of mask() (any finite value of p or 0 elsewhere).
-    VReal load(const Real* p) const noexcept {
-        const DReal d;
+    MReal mask() const noexcept { return m_; }
+    /// The lanes in use with lo < x < hi.
+    MReal within(VReal x, VReal lo, VReal hi) const noexcept {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-        // One merging masked load for the second run instead of a load and a blend.
+        // Two compares under the mask, no mask arithmetic.
         if constexpr (hn::MaxLanes(DReal()) == 8)
-            return VReal{_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(loBits_, p + lo_), hiBits_, hi(p))};
+            return MReal{_mm512_mask_cmp_pd_mask(_mm512_mask_cmp_pd_mask(m_.raw, x.raw, hi.raw, _CMP_LT_OQ), x.raw, lo.raw, _CMP_GT_OQ)};
 #endif
-        if constexpr (kMaskedMemory) return hn::IfThenElse(hiM_, hn::MaskedLoad(hiM_, d, hi(p)), hn::MaskedLoad(loM_, d, p + lo_));
-        else return hn::IfThenElse(hiM_, hn::LoadU(d, hi(p)), hn::LoadU(d, p + lo_));
+        return hn::And(m_, hn::And(hn::Lt(x, hi), hn::Gt(x, lo)));
     }
+    /// Lane k = p[index(k)] for the lanes of mask() (any finite value of p or 0 elsewhere).
+    VReal load(const Real* p) const noexcept { return loadLanes(p, loM_, hiM_); }
     /// The same for the lanes in `m` (a subset of mask()), `src` elsewhere.
     VReal load(const Real* p, MReal m, VReal src) const noexcept {
         return hn::IfThenElse(m, load(p), src);
@@ -71,6 +71,12 @@ public:
     /// The phases of the lanes (0, a valid phase, off the mask).
     VPhase loadPhase(const std::int32_t* p) const noexcept {
         const DPhase32 d32;
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+        // A merging masked load for the second run, as in loadLanes.
+        if constexpr (hn::MaxLanes(DReal()) == 8)
+            return hn::PromoteTo(DPhase(), hn::Vec<DPhase32>{_mm256_mask_loadu_epi32(
+                                               _mm256_maskz_loadu_epi32(loBits_, p + lo_), hiBits_, hi(p))});
+#endif
         if constexpr (kMaskedMemory) {
             const auto first = hn::MaskedLoad(maskOf(d32, loBits_), d32, p + lo_);
             const auto second = hn::MaskedLoad(maskOf(d32, hiBits_), d32, hi(p));
@@ -87,6 +93,17 @@ public:
     void subtractFrom(Real* p, VReal v, MReal m) const noexcept { update<true>(p, v, m); }
 
 private:
+    /// Lane k = p[index(k)] for the lanes of lo (first run) and hi (second run).
+    VReal loadLanes(const Real* p, MReal lo, MReal hi) const noexcept {
+        const DReal d;
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+        // One merging masked load for the second run instead of a load and a blend.
+        if constexpr (hn::MaxLanes(DReal()) == 8)
+            return VReal{_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(lo.raw, p + lo_), hi.raw, this->hi(p))};
+#endif
+        if constexpr (kMaskedMemory) return hn::IfThenElse(hi, hn::MaskedLoad(hi, d, this->hi(p)), hn::MaskedLoad(lo, d, p + lo_));
+        else return hn::IfThenElse(hi, hn::LoadU(d, this->hi(p)), hn::LoadU(d, p + lo_));
+    }
     template <class D>
     static hn::Mask<D> maskOf(D d, std::uint8_t bits) noexcept {
         return hn::LoadMaskBits(d, &bits);
@@ -101,10 +118,12 @@ private:
     void update(Real* p, VReal v, MReal m) const noexcept {
         const DReal d;
         if constexpr (kMaskedMemory) {
-            auto op = [](VReal a, VReal b) { return Subtract ? hn::Sub(a, b) : hn::Add(a, b); };
+            // Both runs' lanes in one vector, one operation, a masked store for each run.
             const MReal mlo = hn::And(m, loM_), mhi = hn::And(m, hiM_);
-            hn::BlendedStore(op(hn::MaskedLoad(mlo, d, p + lo_), v), mlo, d, p + lo_);
-            hn::BlendedStore(op(hn::MaskedLoad(mhi, d, hi(p)), v), mhi, d, hi(p));
+            const VReal cur = loadLanes(p, mlo, mhi);
+            const VReal out = Subtract ? hn::Sub(cur, v) : hn::Add(cur, v);
+            hn::BlendedStore(out, mlo, d, p + lo_);
+            hn::BlendedStore(out, mhi, d, hi(p));
         } else {
             // Lane by lane: the same operation, so the same rounding, as a vector one.
             constexpr std::size_t kN = hn::MaxLanes(DReal());
@@ -123,7 +142,7 @@ private:
     std::uint32_t lo_;
     std::int32_t hiBase_;
     std::uint8_t loBits_, hiBits_;
-    MReal loM_, hiM_;
+    MReal loM_, hiM_, m_;
 };
 
 }  // namespace rbcsph::neighbor::HWY_NAMESPACE

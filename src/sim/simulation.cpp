@@ -1,11 +1,19 @@
 #include "sim/simulation.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <exception>
 #include <sstream>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 #include "boundary/wall_adami2012.hpp"
 #include "core/error.hpp"
 #include "integrate/kick_drift.hpp"
+#include "simd/chunks.hpp"
 
 namespace rbcsph::sim {
 
@@ -34,6 +42,7 @@ void Simulation::setSimdTarget(simd::Target t) {
     fluid_.setTarget(t);
     walls_.setTarget(fluid_.target());
     params_.simdTarget = fluid_.target();
+    if (list_.builtX().size() == ps_.size() && ps_.size() > 0) prepareCaches();  // the batches of the new layout
 }
 
 void Simulation::addForceTerm(std::unique_ptr<ForceTerm> term) { terms_.push_back(std::move(term)); }
@@ -41,42 +50,110 @@ void Simulation::addForceTerm(std::unique_ptr<ForceTerm> term) { terms_.push_bac
 void Simulation::initialise() {
     rebuildNeighbours();
     computeForces();
+    cachesCurrent_ = true;
     checkGuards();
 }
 
+namespace {
+/// The step's phase timers inside a parallel region: the main thread adds the time since its
+/// last lap to a slot, right after each barrier (so a phase's time includes the wait for its
+/// slowest thread).
+class PhaseClock {
+public:
+    explicit PhaseClock(Timers& t) : t_(t), last_(std::chrono::steady_clock::now()) {}
+    void lap(std::size_t slot) {
+#if defined(_OPENMP)
+        if (omp_get_thread_num() != 0) return;
+#endif
+        const auto now = std::chrono::steady_clock::now();
+        t_.add(slot, std::chrono::duration<double>(now - last_).count());
+        last_ = now;
+    }
+
+private:
+    Timers& t_;
+    std::chrono::steady_clock::time_point last_;
+};
+}  // namespace
+
 void Simulation::step() {
     const Real dt = params_.dt;
+    const std::size_t n = ps_.size(), chunks = simd::chunkCount(n);
+    const bool parallel = n >= kParallelMinParticles;
+    const simd::Target target = params_.simdTarget;
     // The drift measures how far the particles moved since the list's build as it moves them.
-    const bool listFits = list_.builtX().size() == ps_.size();
+    const bool listFits = list_.builtX().size() == n;
+    const integrate::KickDriftStep kick{&params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
+                                        listFits ? list_.builtY().data() : nullptr, params_.wallsMove};
+    // The pressure and the pair loop's per-particle quantities follow the drift on the same
+    // chunk while it is in cache, once the list's caches exist (they are redone below after a
+    // rebuild, which reorders the particles).
+    const bool prepareNow = listFits && cachesCurrent_;
+    PhaseClock clock(timers_);
     Real moved2 = 0;
+#pragma omp parallel if (parallel)
     {
-        ScopedTimer t(timers_, tIntegrate_);
-        moved2 = integrate::kickDrift(ps_, params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
-                                      listFits ? list_.builtY().data() : nullptr, params_.wallsMove,
-                                      params_.simdTarget);
-    }
-    time_ += dt;
-    ++step_;
-    {
-        ScopedTimer t(timers_, tNeighbours_);
-        if (rebuildRequested_ || list_.needsRebuild(moved2, ps_.size()) ||
-            (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0)) {
-            // The sort and the list need finite positions inside the box: a bad state stops
-            // here with the guards' message, not inside the sort.
-            checkGuards();
-            rebuildNeighbours();
+#pragma omp for schedule(static) reduction(max : moved2)
+        for (std::size_t c = 0; c < chunks; ++c) {
+            const std::size_t b = c * simd::kChunk, e = std::min(n, b + simd::kChunk);
+            moved2 = std::max(moved2, integrate::kickDriftRange(ps_, kick, b, e, target));
+            if (prepareNow) fluid_.prepareRange(ps_, params_.bodyForce, true, b, e);
         }
     }
-    computeForces();
-    bool screened = false;
+    clock.lap(tIntegrate_);
+    time_ += dt;
+    ++step_;
+    const bool rebuild = rebuildRequested_ || list_.needsRebuild(moved2, n) ||
+                         (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0);
+    if (rebuild) {
+        // The sort and the list need finite positions inside the box: a bad state stops
+        // here with the guards' message, not inside the sort.
+        checkGuards();
+        rebuildNeighbours();
+    }
+    clock.lap(tNeighbours_);
+    // The forces and the second kick in one parallel region: walls, the pair loop (two
+    // colours of blocks), the force terms (one thread) and the kick with its screen, with a
+    // barrier between each (the main thread's laps time them).
+    Real bad = 0;
+    std::exception_ptr termFailed;
+    const ForceContext ctx{ps_, params_.box, indexOfId_, time_};
+    const integrate::StateScreen screen = guardScreen();
+#pragma omp parallel if (parallel)
     {
+        if (!prepareNow || rebuild)
+            simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
+        clock.lap(tPressure_);
+        walls_.updateShared(ps_, list_, fluid_, params_.bodyForce);
+        clock.lap(tWalls_);
+        fluid_.addPairSums(ps_, list_);
+        clock.lap(tFluid_);
+        if (!terms_.empty()) {
+#pragma omp single
+            {
+                // A throw must not leave the region: kept, and rethrown after it.
+                try {
+                    for (auto& term : terms_) term->addForces(ctx);
+                } catch (...) {
+                    termFailed = std::current_exception();
+                }
+            }
+            clock.lap(tTerms_);
+        }
         // The second kick screens the state it leaves in the same pass; only when something
         // fails the screen do the guards' exact checks run (and name the particle).
-        ScopedTimer t(timers_, tIntegrate_);
-        screened = integrate::kickAndScreen(ps_, 0.5 * dt, guardScreen(), params_.simdTarget);
+        if (!termFailed) {
+#pragma omp for schedule(static) reduction(+ : bad)
+            for (std::size_t c = 0; c < chunks; ++c)
+                bad += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
+                                                     std::min(n, (c + 1) * simd::kChunk), target);
+        }
     }
+    clock.lap(tIntegrate_);
+    cachesCurrent_ = true;
+    if (termFailed) std::rethrow_exception(termFailed);
     ScopedTimer t(timers_, tGuards_);
-    if (!screened) checkGuards();
+    if (bad != 0) checkGuards();  // NaN != 0 too
 }
 
 integrate::StateScreen Simulation::guardScreen() const {
@@ -94,6 +171,14 @@ void Simulation::restoreNeighbours(const std::vector<Real>& x0, const std::vecto
     list_.build(params_.box, cutoff, params_.skinFraction * cutoff, x0, y0);
     rebuildRequested_ = false;
     cellsStep_ = -1;
+    prepareCaches();
+}
+
+void Simulation::prepareCaches() {
+    fluid_.prepareList(ps_, list_);
+    walls_.prepareList(ps_, list_);
+    // The per-particle quantities are not yet those of this list's order.
+    cachesCurrent_ = false;
 }
 
 void Simulation::rebuildNeighbours() {
@@ -106,6 +191,7 @@ void Simulation::rebuildNeighbours() {
     ++rebuilds_;
     rebuildRequested_ = false;
     cellsStep_ = -1;
+    prepareCaches();
 }
 
 const neighbor::CellList& Simulation::cells() const {

@@ -93,6 +93,8 @@ public:
 private:
     void computeForces();
     void rebuildNeighbours();
+    /// The fluid's and the walls' caches of a new list (serial), after each build.
+    void prepareCaches();
 
     SimulationParams params_;
     ParticleSet ps_;
@@ -109,6 +111,9 @@ private:
     long long step_ = 0;
     long long rebuilds_ = 0;
     bool rebuildRequested_ = true;
+    /// The pair loop's per-particle quantities (FluidForces) are those of the particles' current
+    /// order, so the step may update them in the drift's pass.
+    bool cachesCurrent_ = false;
 };
 
 }  // namespace rbcsph::sim

@@ -171,9 +171,13 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
     }
 }
 
-void FluidForces::refreshListCache(const ParticleSet& ps, const neighbor::StripList& list) {
+void FluidForces::prepareList(const ParticleSet& ps, const neighbor::StripList& list) {
     using namespace kernels;
+    RBCSPH_CHECK_GE(list.cutoff(), kernel_.support() * (1.0 - 1e-12));
+    RBCSPH_CHECK_EQ(list.size(), ps.size());
     const std::size_t n = ps.size();
+    for (auto* v : {&pOverRho2_, &invRho_, &muIr_}) v->resize(n);
+    if (flagsGeneration_ == list.generation() && pairFlags_.size() == n && cacheLayout_ == kernels_->layout) return;
     pairFlags_.assign(n, 0);
     const auto& rep = params_.repulsion;
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
@@ -222,24 +226,29 @@ void FluidForces::refreshListCache(const ParticleSet& ps, const neighbor::StripL
 
 void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                                const std::array<Vec2, kPhaseCount>& bodyForce) {
-    using namespace kernels;
-    RBCSPH_CHECK_GE(list.cutoff(), kernel_.support() * (1.0 - 1e-12));
-    RBCSPH_CHECK_EQ(list.size(), ps.size());
+    prepareList(ps, list);
     const std::size_t n = ps.size();
-    if (flagsGeneration_ != list.generation() || pairFlags_.size() != n || cacheLayout_ != kernels_->layout)
-        refreshListCache(ps, list);
-    for (auto* v : {&pOverRho2_, &invRho_, &muIr_}) v->resize(n);
-    // Once per particle: p/rho^2, 1/rho, mu/rho, so the loop holds no divisions; the rates
-    // start from the body force.
+#pragma omp parallel if (n >= kParallelMinParticles)
     {
-        std::array<Real, kPhaseCount> gx{}, gy{};
-        for (std::size_t a = 0; a < kPhaseCount; ++a)
-            if (static_cast<std::int32_t>(a) != kWall) { gx[a] = bodyForce[a].x; gy[a] = bodyForce[a].y; }
-        const ParticleArrays arrays = particleArrays(ps, invRho_, pOverRho2_, muIr_);
-        const Eos eos = params_.eos;
-        const PrepareKernel prepare = kernels_->prepare;
-        simd::parallelChunks(n, [&](std::size_t b, std::size_t e) { prepare(arrays, eos, gx, gy, false, b, e); });
+        // Once per particle: p/rho^2, 1/rho, mu/rho, so the loop holds no divisions; the rates
+        // start from the body force. (The `omp for` ends with a barrier.)
+        simd::forChunks(n, [&](std::size_t b, std::size_t e) { prepareRange(ps, bodyForce, false, b, e); });
+        addPairSums(ps, list);
     }
+}
+
+void FluidForces::prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCount>& bodyForce, bool withPressure,
+                               std::size_t begin, std::size_t end) {
+    using namespace kernels;
+    std::array<Real, kPhaseCount> gx{}, gy{};
+    for (std::size_t a = 0; a < kPhaseCount; ++a)
+        if (static_cast<std::int32_t>(a) != kWall) { gx[a] = bodyForce[a].x; gy[a] = bodyForce[a].y; }
+    kernels_->prepare(particleArrays(ps, invRho_, pOverRho2_, muIr_), params_.eos, gx, gy, withPressure, begin, end);
+}
+
+void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list) {
+    using namespace kernels;
+    RBCSPH_CHECK(flagsGeneration_ == list.generation() && pairFlags_.size() == ps.size());
     const CubicSpline2D& k = kernel_;
     const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), ps.wvx.data(), ps.wvy.data(),
                         ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr_.data(), ps.phase.data(),
@@ -302,26 +311,23 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     // not of equal count: wall blocks have little. Which thread runs a block does not change
     // any sum.
     const std::vector<std::size_t>& work = blockWork_;
-#pragma omp parallel if (n >= kParallelMinParticles)
-    {
-        std::size_t t = 0, nt = 1;
+    std::size_t t = 0, nt = 1;
 #if defined(_OPENMP)
-        t = static_cast<std::size_t>(omp_get_thread_num());
-        nt = static_cast<std::size_t>(omp_get_num_threads());
+    t = static_cast<std::size_t>(omp_get_thread_num());
+    nt = static_cast<std::size_t>(omp_get_num_threads());
 #endif
-        for (std::size_t colour = 0; colour < 2; ++colour) {
-            std::size_t total = 0;
-            for (std::size_t b = colour; b < blocks; b += 2) total += work[b];
-            std::size_t before = 0;
-            for (std::size_t b = colour; b < blocks; b += 2) {
-                // The block goes to the thread whose share holds the middle of its work.
-                const std::size_t owner = (2 * before + work[b]) * nt / (2 * total);
-                before += work[b];
-                if (owner != t) continue;
-                block(list.blockBegin(b), list.blockBegin(b + 1));
-            }
-#pragma omp barrier
+    for (std::size_t colour = 0; colour < 2; ++colour) {
+        std::size_t total = 0;
+        for (std::size_t b = colour; b < blocks; b += 2) total += work[b];
+        std::size_t before = 0;
+        for (std::size_t b = colour; b < blocks; b += 2) {
+            // The block goes to the thread whose share holds the middle of its work.
+            const std::size_t owner = (2 * before + work[b]) * nt / (2 * total);
+            before += work[b];
+            if (owner != t) continue;
+            block(list.blockBegin(b), list.blockBegin(b + 1));
         }
+#pragma omp barrier
     }
 }
 

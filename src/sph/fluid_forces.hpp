@@ -86,10 +86,26 @@ public:
     /// instead of the vector one (tests, benchmarks).
     void useScalarPairLoop(bool on) noexcept { scalarPairLoop_ = on; }
 
+    // computeRates over a StripList in its pieces, for a caller that runs them inside a
+    // parallel region of its own (Simulation::step: one region, fewer barriers) or serially.
+    /// Serially, after each build of the list (or a change of the particles' count or the
+    /// target): what depends only on the list, the phases and the target (each particle's
+    /// variant, the batches in the target's layout, the work per block), arrays sized.
+    /// Does nothing if all that is current.
+    void prepareList(const ParticleSet& ps, const neighbor::StripList& list);
+    /// Particles [begin, end): with withPressure, p from the EOS (non-walls) first; then the
+    /// quantities the pair loop reads once per particle (1/rho, p/rho^2, mu/rho) and the rates
+    /// reset to the body force (m/s^2, per phase; walls: zero). No threads of its own: the
+    /// caller shares the chunks out (simd::forChunks). Precondition: prepareList.
+    void prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCount>& bodyForce, bool withPressure,
+                      std::size_t begin, std::size_t end);
+    /// The pair sums over the list's half list added to drho, ax, ay (prepareRange done on
+    /// every particle). Called by every thread of the enclosing parallel region, which it
+    /// synchronises with barriers between the two colours of blocks (and at its end), or
+    /// serially. Precondition: prepareList.
+    void addPairSums(ParticleSet& ps, const neighbor::StripList& list);
+
 private:
-    /// What depends only on the list, the phases and the target: pairFlags_, the batches in the
-    /// target's layout, blockWork_.
-    void refreshListCache(const ParticleSet& ps, const neighbor::StripList& list);
 
     FluidParams params_;
     CubicSpline2D kernel_;

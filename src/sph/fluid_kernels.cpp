@@ -84,7 +84,7 @@ void pairRun(const PairInputs& in, const PairRun& run) {
             if constexpr (Wrap) dx = hn::NegMulAdd(lx, hn::Round(hn::Mul(dx, invLx)), dx);
             const VReal dy = hn::Sub(yi, bl.load(ys));
             const VReal r2 = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
-            MReal near = hn::And(bl.mask(), hn::And(hn::Lt(r2, rc2), hn::Gt(r2, zero)));
+            MReal near = bl.within(r2, zero, rc2);
             if (hn::AllFalse(d, near)) continue;
             hn::Vec<DPhase> ph = hn::Zero(di);
             MReal store = near;  // lanes whose j receives its share (not walls)
