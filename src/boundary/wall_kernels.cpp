@@ -47,8 +47,7 @@ WallSums sumsOf(const Constants& c, const WallInputs& in, std::size_t w, const n
         const MReal near = bl.within(r2raw, c.zero, c.rc2);
         if (hn::AllFalse(d, near)) continue;
         const VReal r2 = hn::IfThenElse(near, r2raw, c.one);
-        const VReal ir = simd::HWY_NAMESPACE::reciprocalSqrt(d, r2);
-        const VReal q = hn::Mul(hn::Mul(r2, ir), c.invH);
+        const VReal q = hn::Mul(simd::HWY_NAMESPACE::distance(d, r2), c.invH);
         const VReal t = hn::Sub(c.two, q);
         // W = sigma (1 - 1.5 q^2 + 0.75 q^3) for q < 1, sigma 0.25 (2 - q)^3 beyond.
         const VReal q2 = hn::Mul(q, q);

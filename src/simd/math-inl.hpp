@@ -5,10 +5,17 @@
 #else
 #define RBCSPH_SIMD_MATH_INL_H_
 #endif
-/// \file Vector building blocks of the kernels, to round-off on every target: 1/sqrt(x) and
-/// 1/x without a division where the target has a fast estimate (an estimate refined by Newton
-/// steps: each step squares the relative error), and a lookup in a per-phase table. Which
-/// estimate a target uses is decided here alone; the kernels' formulas do not change.
+/// \file Vector building blocks of the kernels, to round-off on every target: a distance r and
+/// the reciprocals 1/r and 1/(r^2 + eta^2) of the pair terms, and a lookup in a per-phase table.
+/// How a target computes the reciprocals is decided here alone (the kernels' formulas do not
+/// change), by measurement (docs/performance.md, "Fifth round"):
+/// - AVX-512: its 14-bit hardware estimates refined by two Newton steps (each squares the
+///   relative error: 14 -> 28 -> 56 bits), no division. On the Zen 5 development machine a
+///   square root and two divisions are 10 % faster, but Intel's AVX-512 cores divide 512-bit
+///   vectors 3-4 times slower; the estimates are the same speed everywhere.
+/// - the others (AVX2, SSE4, NEON, the portable fallback): a square root and two divisions,
+///   exact to half an ulp each; on the development machine 25 % faster for AVX2 than float
+///   estimates refined in double (1,296 against ~1,800 us for the 20k pair loop).
 #include <hwy/highway.h>
 
 #include <array>
@@ -18,65 +25,51 @@ HWY_BEFORE_NAMESPACE();
 namespace rbcsph::simd::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-/// AVX-512's 14-bit estimates of 1/sqrt and 1/x for doubles: two Newton steps (14 -> 28 -> 56 bits).
-inline constexpr int kNewtonSteps = 2;
+/// r, 1/r and 1/(r^2 + eta2) of lanes with squared distances r2 > 0.
 template <class D>
-hn::Vec<D> estimateReciprocalSqrt(D, hn::Vec<D> x) {
-    static_assert(hn::MaxLanes(D()) == 8, "full AVX-512 vectors of doubles");
-    return hn::Vec<D>{_mm512_rsqrt14_pd(x.raw)};
-}
-template <class D>
-hn::Vec<D> estimateReciprocal(D, hn::Vec<D> x) {
-    return hn::Vec<D>{_mm512_rcp14_pd(x.raw)};
-}
-#define RBCSPH_SIMD_HAS_ESTIMATES 1
-#elif HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_SSE4
-/// x86's 12-bit estimates of 1/sqrt and 1/x for floats, on x rounded to float (the kernels'
-/// arguments are squared distances and their sums, within float's range): three Newton steps
-/// (12 -> 24 -> 48 -> full double precision).
-inline constexpr int kNewtonSteps = 3;
-template <class D>
-hn::Vec<D> estimateReciprocalSqrt(D d, hn::Vec<D> x) {
-    const hn::Rebind<float, D> df;
-    return hn::PromoteTo(d, hn::ApproximateReciprocalSqrt(hn::DemoteTo(df, x)));
-}
-template <class D>
-hn::Vec<D> estimateReciprocal(D d, hn::Vec<D> x) {
-    const hn::Rebind<float, D> df;
-    return hn::PromoteTo(d, hn::ApproximateReciprocal(hn::DemoteTo(df, x)));
-}
-#define RBCSPH_SIMD_HAS_ESTIMATES 1
-#else
-#define RBCSPH_SIMD_HAS_ESTIMATES 0
-#endif
+struct DistanceTerms {
+    hn::Vec<D> r, ir, z;
+};
 
-/// 1/sqrt(x) for x > 0, to round-off (relative error ~1e-16); y <- y (3/2 - x/2 y^2).
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+/// 1/sqrt(x) to round-off: y <- y (3/2 - x/2 y^2) from the 14-bit estimate.
 template <class D>
 hn::Vec<D> reciprocalSqrt(D d, hn::Vec<D> x) {
-#if RBCSPH_SIMD_HAS_ESTIMATES
+    static_assert(hn::MaxLanes(D()) == 8, "full AVX-512 vectors of doubles");
     const auto hx = hn::Mul(hn::Set(d, 0.5), x), threeHalves = hn::Set(d, 1.5);
-    auto y = estimateReciprocalSqrt(d, x);
-    for (int k = 0; k < kNewtonSteps; ++k) y = hn::Mul(y, hn::NegMulAdd(hx, hn::Mul(y, y), threeHalves));
-    return y;
-#else
-    return hn::Div(hn::Set(d, 1.0), hn::Sqrt(x));
-#endif
+    auto y = hn::Vec<D>{_mm512_rsqrt14_pd(x.raw)};
+    y = hn::Mul(y, hn::NegMulAdd(hx, hn::Mul(y, y), threeHalves));
+    return hn::Mul(y, hn::NegMulAdd(hx, hn::Mul(y, y), threeHalves));
 }
-
-/// 1/x for x > 0, to round-off; z <- z + z (1 - x z).
+/// 1/x to round-off: z <- z + z (1 - x z) from the 14-bit estimate.
 template <class D>
 hn::Vec<D> reciprocal(D d, hn::Vec<D> x) {
-#if RBCSPH_SIMD_HAS_ESTIMATES
     const auto one = hn::Set(d, 1.0);
-    auto z = estimateReciprocal(d, x);
-    for (int k = 0; k < kNewtonSteps; ++k) z = hn::MulAdd(z, hn::NegMulAdd(x, z, one), z);
-    return z;
-#else
-    return hn::Div(hn::Set(d, 1.0), x);
-#endif
+    auto z = hn::Vec<D>{_mm512_rcp14_pd(x.raw)};
+    z = hn::MulAdd(z, hn::NegMulAdd(x, z, one), z);
+    return hn::MulAdd(z, hn::NegMulAdd(x, z, one), z);
 }
-#undef RBCSPH_SIMD_HAS_ESTIMATES
+template <class D>
+DistanceTerms<D> distanceTerms(D d, hn::Vec<D> r2, hn::Vec<D> eta2) {
+    const auto ir = reciprocalSqrt(d, r2);
+    return {hn::Mul(r2, ir), ir, reciprocal(d, hn::Add(r2, eta2))};
+}
+/// r from r2.
+template <class D>
+hn::Vec<D> distance(D d, hn::Vec<D> r2) {
+    return hn::Mul(r2, reciprocalSqrt(d, r2));
+}
+#else
+template <class D>
+DistanceTerms<D> distanceTerms(D d, hn::Vec<D> r2, hn::Vec<D> eta2) {
+    const auto one = hn::Set(d, 1.0), r = hn::Sqrt(r2);
+    return {r, hn::Div(one, r), hn::Div(one, hn::Add(r2, eta2))};
+}
+template <class D>
+hn::Vec<D> distance(D, hn::Vec<D> r2) {
+    return hn::Sqrt(r2);
+}
+#endif
 
 /// A table of 4 values (one per phase) looked up by a vector of phases (int64 lanes 0..3): one
 /// permute where a vector holds the table, selects where it does not.

@@ -95,9 +95,9 @@ void pairRun(const PairInputs& in, const PairRun& run) {
                 if (hn::AllFalse(d, near)) continue;
             }
             // Lanes off `near` compute garbage (even 1/0) that no sum or store ever takes.
-            const VReal ir = simd::HWY_NAMESPACE::reciprocalSqrt(d, r2);  // 1/r
+            const auto dist = simd::HWY_NAMESPACE::distanceTerms(d, r2, eta2);
+            const VReal r = dist.r, ir = dist.ir, z = dist.z;  // r, 1/r, 1/(r^2 + eta^2)
             // F = fInA + fInB r/h for r < h, fOut (2 - r/h)^2 / r beyond.
-            const VReal r = hn::Mul(r2, ir);
             const VReal t = hn::NegMulAdd(r, invH, two);
             const VReal F = hn::IfThenElse(hn::Lt(r, hh), hn::MulAdd(fInBr, r, fInA), hn::Mul(hn::Mul(fOut, ir), hn::Mul(t, t)));
             // Uniform: m_i F, so that C, P, V and T below come out multiplied by the mass.
@@ -107,7 +107,6 @@ void pairRun(const PairInputs& in, const PairRun& run) {
             const VReal dvy = hn::Sub(vyi, vyj);
             const VReal C = hn::Mul(Fm, hn::MulAdd(dvx, dx, hn::Mul(dvy, dy)));
             const VReal P = hn::Mul(Fm, hn::Add(pri, bl.load(prs)));
-            const VReal z = simd::HWY_NAMESPACE::reciprocal(d, hn::Add(r2, eta2));  // 1/(r^2 + eta^2)
             // V = F r^2/(r^2 + eta^2) (mu_i + mu_j)/(rho_i rho_j); Uniform: 2 mu_i/rho_i x 1/rho_j.
             VReal V;
             if constexpr (Uniform)
