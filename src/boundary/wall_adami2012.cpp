@@ -152,24 +152,37 @@ void WallsAdami2012::update(ParticleSet& ps, const neighbor::StripList& list, co
     for (std::uint32_t w : alone_) setWallState(ps, w, 0, 0, 0, 0, fluid.params().eos);
 }
 
+namespace {
+/// fluid.prepareRange over walls[kb, ke), in runs of consecutive indices.
+void prepareWalls(ParticleSet& ps, sph::FluidForces& fluid, const std::array<Vec2, kPhaseCount>& bodyForce,
+                  const std::vector<std::uint32_t>& walls, std::size_t kb, std::size_t ke) {
+    for (std::size_t k = kb; k < ke;) {
+        std::size_t e = k + 1;
+        while (e < ke && walls[e] == walls[e - 1] + 1) ++e;
+        fluid.prepareRange(ps, bodyForce, false, walls[k], walls[e - 1] + 1);
+        k = e;
+    }
+}
+}  // namespace
+
 void WallsAdami2012::updateShared(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,
                                   const std::array<Vec2, kPhaseCount>& bodyForce) {
     RBCSPH_CHECK(generation_ == list.generation() && size_ == ps.size() && sums_.size() == reached_.size());
+    // The pair loop's per-particle quantities of the walls just updated are refreshed with
+    // them (fluid.prepareRange: the same operations, so the same values, whatever the range).
     const std::size_t chunks = (reached_.size() + kWallChunk - 1) / kWallChunk;
 #pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < chunks; ++c) {
         updateChunk(ps, list, fluid, bodyForce, c);
-        // The pair loop's per-particle quantities of the walls just updated (one lane each:
-        // the same operations, so the same values, as in a vector).
-        const std::size_t kb = c * kWallChunk, ke = std::min(reached_.size(), kb + kWallChunk);
-        for (std::size_t k = kb; k < ke; ++k) fluid.prepareRange(ps, bodyForce, false, reached_[k], reached_[k] + 1);
+        prepareWalls(ps, fluid, bodyForce, reached_, c * kWallChunk, std::min(reached_.size(), (c + 1) * kWallChunk));
     }
     // The walls out of the fluid's reach take the no-fluid state.
-    const std::size_t m = alone_.size();
+    const std::size_t aloneChunks = (alone_.size() + kWallChunk - 1) / kWallChunk;
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < m; ++k) {
-        setWallState(ps, alone_[k], 0, 0, 0, 0, fluid.params().eos);
-        fluid.prepareRange(ps, bodyForce, false, alone_[k], alone_[k] + 1);
+    for (std::size_t c = 0; c < aloneChunks; ++c) {
+        const std::size_t kb = c * kWallChunk, ke = std::min(alone_.size(), kb + kWallChunk);
+        for (std::size_t k = kb; k < ke; ++k) setWallState(ps, alone_[k], 0, 0, 0, 0, fluid.params().eos);
+        prepareWalls(ps, fluid, bodyForce, alone_, kb, ke);
     }
 }
 

@@ -79,19 +79,34 @@ private:
 void Simulation::step() {
     const Real dt = params_.dt;
     const std::size_t n = ps_.size(), chunks = simd::chunkCount(n);
-    const bool parallel = n >= kParallelMinParticles;
     const simd::Target target = params_.simdTarget;
     // The drift measures how far the particles moved since the list's build as it moves them.
     const bool listFits = list_.builtX().size() == n;
     const integrate::KickDriftStep kick{&params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
                                         listFits ? list_.builtY().data() : nullptr, params_.wallsMove};
     // The pressure and the pair loop's per-particle quantities follow the drift on the same
-    // chunk while it is in cache, once the list's caches exist (they are redone below after a
+    // chunk while it is in cache, once the list's caches exist (they are redone after a
     // rebuild, which reorders the particles).
     const bool prepareNow = listFits && cachesCurrent_;
+    const integrate::StateScreen screen = guardScreen();
     PhaseClock clock(timers_);
-    Real moved2 = 0;
-#pragma omp parallel if (parallel)
+    Real moved2 = 0, bad = 0;
+    bool rebuild = false;
+    // A throw inside the region (a guard before a rebuild, a force term) must not leave it:
+    // kept, the rest of the step skipped by every thread, and rethrown after the region.
+    std::exception_ptr failed;
+    auto guarded = [&failed](auto&& f) {
+        try {
+            f();
+        } catch (...) {
+            failed = std::current_exception();
+        }
+    };
+    // The whole step in one parallel region, its phases separated by barriers (the main
+    // thread's laps time them): kick + drift (+ EOS and per-particle quantities), the list
+    // rebuild when due (one thread), walls, the pair loop in two colours of blocks, the force
+    // terms (one thread), the second kick with its screen.
+#pragma omp parallel if (n >= kParallelMinParticles)
     {
 #pragma omp for schedule(static) reduction(max : moved2)
         for (std::size_t c = 0; c < chunks; ++c) {
@@ -99,59 +114,51 @@ void Simulation::step() {
             moved2 = std::max(moved2, integrate::kickDriftRange(ps_, kick, b, e, target));
             if (prepareNow) fluid_.prepareRange(ps_, params_.bodyForce, true, b, e);
         }
-    }
-    clock.lap(tIntegrate_);
-    time_ += dt;
-    ++step_;
-    const bool rebuild = rebuildRequested_ || list_.needsRebuild(moved2, n) ||
-                         (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0);
-    if (rebuild) {
-        // The sort and the list need finite positions inside the box: a bad state stops
-        // here with the guards' message, not inside the sort.
-        checkGuards();
-        rebuildNeighbours();
-    }
-    clock.lap(tNeighbours_);
-    // The forces and the second kick in one parallel region: walls, the pair loop (two
-    // colours of blocks), the force terms (one thread) and the kick with its screen, with a
-    // barrier between each (the main thread's laps time them).
-    Real bad = 0;
-    std::exception_ptr termFailed;
-    const ForceContext ctx{ps_, params_.box, indexOfId_, time_};
-    const integrate::StateScreen screen = guardScreen();
-#pragma omp parallel if (parallel)
-    {
-        if (!prepareNow || rebuild)
-            simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
-        clock.lap(tPressure_);
-        walls_.updateShared(ps_, list_, fluid_, params_.bodyForce);
-        clock.lap(tWalls_);
-        fluid_.addPairSums(ps_, list_);
-        clock.lap(tFluid_);
-        if (!terms_.empty()) {
+        clock.lap(tIntegrate_);
 #pragma omp single
-            {
-                // A throw must not leave the region: kept, and rethrown after it.
-                try {
+        {
+            time_ += dt;
+            ++step_;
+            rebuild = rebuildRequested_ || list_.needsRebuild(moved2, n) ||
+                      (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0);
+            // The sort and the list need finite positions inside the box: a bad state stops
+            // here with the guards' message, not inside the sort. (The build's own loops run on
+            // this thread alone here; rebuilds are hundreds of steps apart.)
+            if (rebuild) guarded([&] {
+                checkGuards();
+                rebuildNeighbours();
+            });
+        }
+        clock.lap(tNeighbours_);
+        if (!failed) {
+            if (!prepareNow || rebuild)
+                simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
+            clock.lap(tPressure_);
+            walls_.updateShared(ps_, list_, fluid_, params_.bodyForce);
+            clock.lap(tWalls_);
+            fluid_.addPairSums(ps_, list_);
+            clock.lap(tFluid_);
+            if (!terms_.empty()) {
+#pragma omp single
+                guarded([&] {
+                    const ForceContext ctx{ps_, params_.box, indexOfId_, time_};
                     for (auto& term : terms_) term->addForces(ctx);
-                } catch (...) {
-                    termFailed = std::current_exception();
-                }
+                });
+                clock.lap(tTerms_);
             }
-            clock.lap(tTerms_);
         }
         // The second kick screens the state it leaves in the same pass; only when something
         // fails the screen do the guards' exact checks run (and name the particle).
-        if (!termFailed) {
-#pragma omp for schedule(static) reduction(+ : bad)
+        if (!failed) {
+#pragma omp for schedule(static) reduction(+ : bad) nowait
             for (std::size_t c = 0; c < chunks; ++c)
                 bad += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
                                                      std::min(n, (c + 1) * simd::kChunk), target);
         }
     }
     clock.lap(tIntegrate_);
+    if (failed) std::rethrow_exception(failed);
     cachesCurrent_ = true;
-    if (termFailed) std::rethrow_exception(termFailed);
     ScopedTimer t(timers_, tGuards_);
     if (bad != 0) checkGuards();  // NaN != 0 too
 }

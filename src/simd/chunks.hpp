@@ -10,9 +10,11 @@
 
 namespace rbcsph::simd {
 
-/// Particles per chunk: a multiple of the widest vector (8 doubles); 512 particles' dozen
-/// arrays (~50 kB) stay in a core's L2 between two kernels run on the same chunk.
-inline constexpr std::size_t kChunk = 512;
+/// Particles per chunk: a multiple of the widest vector (8 doubles). 256 particles' fifteen
+/// arrays (30 kB) stay in a core's L1 between two kernels run on the same chunk, the call per
+/// chunk costs a few % of a pass, and the 2,416 particles of the shear case make 10 chunks,
+/// 5 for each of two threads.
+inline constexpr std::size_t kChunk = 256;
 
 inline std::size_t chunkCount(std::size_t n) noexcept { return (n + kChunk - 1) / kChunk; }
 

@@ -3,6 +3,8 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cctype>
 #include <cstdlib>
 
@@ -76,10 +78,19 @@ Target targetFromOption(const std::string& option, const std::vector<Target>& av
 
 std::size_t dispatchIndex(Target t) {
     // Highway's own mapping from a target to its slot in HWY_EXPORT tables, on a local
-    // object (Highway's process-wide one, used by HWY_DYNAMIC_DISPATCH, is left alone).
-    hwy::ChosenTarget slot;
-    slot.Update(t);
-    return slot.GetIndex();
+    // object (Highway's process-wide one, used by HWY_DYNAMIC_DISPATCH, is left alone);
+    // worked out once per bit (the kernels ask per chunk of particles).
+    static const std::array<std::size_t, 64> slots = [] {
+        std::array<std::size_t, 64> s{};
+        for (std::size_t bit = 0; bit < 64; ++bit) {
+            hwy::ChosenTarget slot;
+            slot.Update(std::int64_t{1} << bit);
+            s[bit] = slot.GetIndex();
+        }
+        return s;
+    }();
+    RBCSPH_CHECK(t != 0 && (t & (t - 1)) == 0);
+    return slots[static_cast<std::size_t>(std::countr_zero(static_cast<std::uint64_t>(t)))];
 }
 
 }  // namespace rbcsph::simd
