@@ -4,14 +4,17 @@
 # more), and print for each the best run and the median of each round's median.
 #   bash bench/alternate.sh -p lammps-20k -j 1 -r 5 A_BINARY B_BINARY       # A/B of two builds
 #   bash bench/alternate.sh -p lammps-20k -j "1 2" -r 5 build/rbcsph        # one thread against two
+#   bash bench/alternate.sh -p shear -t "avx512 avx2" -r 5 build/rbcsph      # two SIMD targets
 # Options: -p problem (rbcsph bench -p), -j thread counts (space-separated), -r rounds,
-# -s seconds per timed run (default 0.25), -n timed runs per measurement (default 5).
+# -s seconds per timed run (default 0.25), -n timed runs per measurement (default 5),
+# -t SIMD targets (RBCSPH_SIMD values, space-separated; default: the best the machine has).
 set -euo pipefail
-problem=lammps-20k threads=1 rounds=5 seconds=0.25 runs=5
-while getopts "p:j:r:s:n:" o; do
+problem=lammps-20k threads=1 rounds=5 seconds=0.25 runs=5 targets=best
+while getopts "p:j:r:s:n:t:" o; do
   case $o in
     p) problem=$OPTARG ;; j) threads=$OPTARG ;; r) rounds=$OPTARG ;; s) seconds=$OPTARG ;; n) runs=$OPTARG ;;
-    *) echo "usage: $0 [-p problem] [-j 'threads'] [-r rounds] [-s seconds] [-n runs] BINARY..." >&2; exit 2 ;;
+    t) targets=$OPTARG ;;
+    *) echo "usage: $0 [-p problem] [-j 'threads'] [-r rounds] [-s seconds] [-n runs] [-t 'targets'] BINARY..." >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -20,11 +23,14 @@ rows=$(mktemp)
 trap 'rm -f "$rows"' EXIT
 for r in $(seq 1 "$rounds"); do
   for bin in "$@"; do
-    for t in $threads; do
-      line=$("$bin" bench -p "$problem" -j "$t" -r "$runs" --seconds "$seconds" 2>&1 |
-        grep -oE "[0-9.]+ M particle-steps/s \[[0-9.]+-[0-9.]+\]")
-      # "median M particle-steps/s [min-max]" -> binary threads median max
-      echo "$bin threads=$t $(echo "$line" | sed -E 's/^([0-9.]+) .*-([0-9.]+)\]$/\1 \2/')" >> "$rows"
+    for simd in $targets; do
+      for t in $threads; do
+        if [ "$simd" = best ]; then env=(); key="$bin"; else env=(RBCSPH_SIMD="$simd"); key="$bin simd=$simd"; fi
+        line=$(env "${env[@]}" "$bin" bench -p "$problem" -j "$t" -r "$runs" --seconds "$seconds" 2>&1 |
+          grep -oE "[0-9.]+ M particle-steps/s \[[0-9.]+-[0-9.]+\]")
+        # "median M particle-steps/s [min-max]" -> binary [target] threads median max
+        echo "${key// /_} threads=$t $(echo "$line" | sed -E 's/^([0-9.]+) .*-([0-9.]+)\]$/\1 \2/')" >> "$rows"
+      done
     done
   done
 done

@@ -14,8 +14,8 @@ cmake --build build -j"$JOBS"
 (cd build && OMP_NUM_THREADS=1 ctest --output-on-failure -j"$JOBS" ${CTEST_ARGS:-})
 [ -n "${CTEST_ARGS:-}" ] && exit 0
 
-# The same code under AddressSanitizer + UndefinedBehaviorSanitizer (scalar pair loop, no
-# -march=native): the unit and regression tiers. The validation tier runs the same code paths
+# The same code under AddressSanitizer + UndefinedBehaviorSanitizer (every SIMD target the
+# machine has, as in the Release build): the unit and regression tiers. The validation tier runs the same code paths
 # for longer and is left to the Release build above to keep CI short.
 echo "== sanitizers (ASan + UBSan): unit and regression tiers"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRBCSPH_SANITIZE=ON -DRBCSPH_BUILD_BENCH=OFF >/dev/null
