@@ -108,8 +108,8 @@ private:
         else return hn::IfThenElse(hi, hn::LoadU(d, this->hi(p)), hn::LoadU(d, p + lo_));
     }
     /// The mask of lanes whose bits are set: AVX-512 takes the bits as they are; the others
-    /// load it from a table of every pattern (one load instead of a broadcast, an and and a
-    /// compare: measured 4 % faster on AVX2).
+    /// load it from a table of every pattern (one load instead of Highway's broadcast, and and
+    /// compare; the AVX2 pair loop at 20k: 1,282 against 1,312 us, best of 5, within the noise).
     template <class D>
     static hn::Mask<D> maskOf(D d, std::uint8_t bits) noexcept {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
