@@ -9,6 +9,12 @@ rbcsph_module(core DEPS fmt::fmt OpenMP::OpenMP_CXX)
 rbcsph_module(simd DEPS rbcsph_core hwy::hwy)
 target_compile_definitions(rbcsph_simd PUBLIC HWY_COMPILE_ALL_ATTAINABLE
   "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+# Highway 1.0.3 adds AVX3_DL (Ice Lake, Zen 4 and later) to the targets only when asked
+# (detect_targets.h tests an undefined HWY_BASELINE for it), and refuses to build when the
+# baseline is AVX3_DL, as -march=native makes it on those machines: ask for it then.
+if(RBCSPH_NATIVE AND NOT RBCSPH_SANITIZE)
+  target_compile_definitions(rbcsph_simd PUBLIC HWY_WANT_AVX3_DL)
+endif()
 rbcsph_module(io DEPS rbcsph_core rbcsph_simd tomlplusplus::tomlplusplus)
 rbcsph_module(neighbor DEPS rbcsph_core rbcsph_simd)
 rbcsph_module(sph DEPS rbcsph_core rbcsph_simd rbcsph_neighbor)
