@@ -308,25 +308,28 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list) 
     // block), then odd ones; inside a block, particles in index order. The order every sum
     // is made in is fixed by the list alone, not by the threads.
     const std::size_t blocks = list.blockCount();
-    // Each colour's blocks go to the threads by their work (batches), largest first, each to
-    // the thread with the least so far (the blocks are few, and vary: wall blocks have
-    // little). Which thread runs a block does not change any sum.
+    // Each thread takes a contiguous share of a colour's blocks of about equal work (batches),
+    // not of equal count: wall blocks have little. Contiguous shares keep a thread on the same
+    // part of the domain in both colours, so the rates it writes stay in its core's cache:
+    // giving the blocks largest first to the least loaded thread balanced the shear case
+    // better (2,524 against 2,628 batches on the busier thread) but interleaved the threads'
+    // blocks, and at 20k each thread then ran 1.3-1.6x slower per batch (measured per thread:
+    // the rates' cache lines crossed between the cores at every colour). Which thread runs a
+    // block does not change any sum.
     const std::vector<std::size_t>& work = blockWork_;
     std::size_t t = 0, nt = 1;
 #if defined(_OPENMP)
     t = static_cast<std::size_t>(omp_get_thread_num());
     nt = static_cast<std::size_t>(omp_get_num_threads());
 #endif
-    std::vector<std::size_t> order, load(nt);
     for (std::size_t colour = 0; colour < 2; ++colour) {
-        order.clear();
-        for (std::size_t b = colour; b < blocks; b += 2) order.push_back(b);
-        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return work[a] > work[b]; });
-        std::fill(load.begin(), load.end(), 0);
-        for (std::size_t b : order) {
-            const std::size_t owner =
-                static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
-            load[owner] += work[b];
+        std::size_t total = 0;
+        for (std::size_t b = colour; b < blocks; b += 2) total += work[b];
+        std::size_t before = 0;
+        for (std::size_t b = colour; b < blocks; b += 2) {
+            // The block goes to the thread whose share holds the middle of its work.
+            const std::size_t owner = (2 * before + work[b]) * nt / (2 * total);
+            before += work[b];
             if (owner == t) block(list.blockBegin(b), list.blockBegin(b + 1));
         }
 #pragma omp barrier
