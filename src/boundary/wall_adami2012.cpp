@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "boundary/wall_kernels.hpp"
 #include "core/error.hpp"
@@ -112,13 +113,12 @@ void WallsAdami2012::prepareList(const ParticleSet& ps, const neighbor::StripLis
     sums_.resize(reached_.size());
 }
 
-void WallsAdami2012::updateChunk(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
-                                 const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t c) {
+void WallsAdami2012::updateReached(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                                   const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t kb, std::size_t ke) {
     const auto& kern = fluid.kernel();
     const auto& eos = fluid.params().eos;
     const Real rc = list.cutoff() < kern.support() ? list.cutoff() : kern.support();
     const Real lx = list.box().lx();
-    const std::size_t kb = c * kWallChunk, ke = std::min(reached_.size(), kb + kWallChunk);
     kernels::WallSums* out = sums_.data();
     if (!scalar_) {
         kernels::WallInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), ps.p.data(), ps.rho.data(),
@@ -148,7 +148,8 @@ void WallsAdami2012::update(ParticleSet& ps, const neighbor::StripList& list, co
     prepareList(ps, list);
     const std::size_t chunks = (reached_.size() + kWallChunk - 1) / kWallChunk;
 #pragma omp parallel for schedule(static) if (ps.size() >= kParallelMinParticles)
-    for (std::size_t c = 0; c < chunks; ++c) updateChunk(ps, list, fluid, bodyForce, c);
+    for (std::size_t c = 0; c < chunks; ++c)
+        updateReached(ps, list, fluid, bodyForce, c * kWallChunk, std::min(reached_.size(), (c + 1) * kWallChunk));
     for (std::uint32_t w : alone_) setWallState(ps, w, 0, 0, 0, 0, fluid.params().eos);
 }
 
@@ -173,8 +174,9 @@ void WallsAdami2012::updateShared(ParticleSet& ps, const neighbor::StripList& li
     const std::size_t chunks = (reached_.size() + kWallChunk - 1) / kWallChunk;
 #pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < chunks; ++c) {
-        updateChunk(ps, list, fluid, bodyForce, c);
-        prepareWalls(ps, fluid, bodyForce, reached_, c * kWallChunk, std::min(reached_.size(), (c + 1) * kWallChunk));
+        const std::size_t kb = c * kWallChunk, ke = std::min(reached_.size(), kb + kWallChunk);
+        updateReached(ps, list, fluid, bodyForce, kb, ke);
+        prepareWalls(ps, fluid, bodyForce, reached_, kb, ke);
     }
     // The walls out of the fluid's reach take the no-fluid state.
     const std::size_t aloneChunks = (alone_.size() + kWallChunk - 1) / kWallChunk;
@@ -184,6 +186,24 @@ void WallsAdami2012::updateShared(ParticleSet& ps, const neighbor::StripList& li
         for (std::size_t k = kb; k < ke; ++k) setWallState(ps, alone_[k], 0, 0, 0, 0, fluid.params().eos);
         prepareWalls(ps, fluid, bodyForce, alone_, kb, ke);
     }
+}
+
+void WallsAdami2012::updateRange(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,
+                                 const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t begin, std::size_t end) {
+    // The walls of [begin, end) among the reached and the alone ones (both in index order).
+    auto within = [&](const std::vector<std::uint32_t>& walls) {
+        const auto b = std::lower_bound(walls.begin(), walls.end(), begin), e = std::lower_bound(b, walls.end(), end);
+        return std::pair{static_cast<std::size_t>(b - walls.begin()), static_cast<std::size_t>(e - walls.begin())};
+    };
+    const auto [rb, re] = within(reached_);
+    for (std::size_t kb = rb; kb < re; kb += kWallChunk) {
+        const std::size_t ke = std::min(re, kb + kWallChunk);
+        updateReached(ps, list, fluid, bodyForce, kb, ke);
+        prepareWalls(ps, fluid, bodyForce, reached_, kb, ke);
+    }
+    const auto [ab, ae] = within(alone_);
+    for (std::size_t k = ab; k < ae; ++k) setWallState(ps, alone_[k], 0, 0, 0, 0, fluid.params().eos);
+    prepareWalls(ps, fluid, bodyForce, alone_, ab, ae);
 }
 
 namespace {

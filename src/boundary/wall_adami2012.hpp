@@ -45,6 +45,11 @@ public:
     /// (fluid.prepareRange). Precondition: prepareList.
     void updateShared(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,
                       const std::array<Vec2, kPhaseCount>& bodyForce);
+    /// The same for the wall particles with index in [begin, end) alone, serially (the
+    /// Simulation's step runs it per pair of blocks in the pair loop's first colour: the walls
+    /// a block pair's particles meet). Precondition: prepareList.
+    void updateRange(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,
+                     const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t begin, std::size_t end);
     /// Run the plain scalar loop (the reference, any target) instead of the vector one (tests).
     void useScalarLoop(bool on) noexcept { scalar_ = on; }
     /// Run the vector kernel on target t (one of simd::availableTargets(); 0: the process-wide choice).
@@ -53,9 +58,9 @@ public:
 
 private:
     void refresh(const ParticleSet& ps, const neighbor::StripList& list);
-    /// The walls of chunk c of reached_ (kWallChunk walls).
-    void updateChunk(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
-                     const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t c);
+    /// The walls reached_[kb, ke).
+    void updateReached(ParticleSet& ps, const neighbor::StripList& list, const sph::FluidForces& fluid,
+                       const std::array<Vec2, kPhaseCount>& bodyForce, std::size_t kb, std::size_t ke);
     static constexpr std::size_t kWallChunk = 64;  ///< walls per call of the vector kernel
 
     simd::Target target_ = 0;

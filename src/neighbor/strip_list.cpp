@@ -145,7 +145,9 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
         pack(i, [&](const Batch& bt) { *out++ = bt; });
     }
     blockStart_.clear();
-    for (int s = 0; s < strips_; s += 4) blockStart_.push_back(stripStart_[static_cast<std::size_t>(s)]);
+    // A particle of strip s meets strips s..s+3 at most (height R/3), so a block of 3 strips
+    // meets itself and the next block only.
+    for (int s = 0; s < strips_; s += 3) blockStart_.push_back(stripStart_[static_cast<std::size_t>(s)]);
     blockStart_.push_back(static_cast<std::uint32_t>(n));
     static std::atomic<std::uint64_t> builds{0};
     generation_ = ++builds;

@@ -20,7 +20,7 @@
 /// of i are its ranges clipped to indices above i, and each pair appears in exactly one of the
 /// two half lists. They are stored as `Batch`es, vectors of 8 lanes filled in order from up to
 /// two runs of consecutive indices (short ranges share a vector, long ones are split). A particle of strip s only meets
-/// candidates of strips s..s+3, so `blocks` of 4 strips (contiguous index ranges) touch only
+/// candidates of strips s..s+3, so `blocks` of 3 strips (contiguous index ranges) touch only
 /// themselves and the next block: the even blocks can be processed at the same time, then the
 /// odd ones, and every particle's sums come in the same order whatever the thread count.
 #include <algorithm>
@@ -128,8 +128,9 @@ public:
     /// Total batches, and the lanes they use, over all particles (for the benchmarks).
     std::size_t batchTotal() const noexcept { return batches_.size(); }
     std::size_t batchLanesUsed() const;
-    /// Blocks of 4 strips: particles [blockBegin(b), blockBegin(b + 1)) of block b have half-list
-    /// candidates only in blocks b and b + 1.
+    /// Blocks of 3 strips (the fewest for which this holds; more blocks share the work between
+    /// threads more evenly): particles [blockBegin(b), blockBegin(b + 1)) of block b have
+    /// half-list candidates only in blocks b and b + 1.
     std::size_t blockCount() const noexcept { return blockStart_.empty() ? 0 : blockStart_.size() - 1; }
     std::uint32_t blockBegin(std::size_t b) const noexcept { return blockStart_[b]; }
     /// A number no other build of any StripList had (caches keyed on it know when to refresh).
@@ -175,7 +176,7 @@ private:
     std::vector<std::uint32_t> key_;
     std::vector<std::uint32_t> batchStart_;  ///< first batch of each particle (+ end)
     std::vector<Batch> batches_;
-    std::vector<std::uint32_t> blockStart_;  ///< first index of each block of 4 strips (+ end)
+    std::vector<std::uint32_t> blockStart_;  ///< first index of each block of 3 strips (+ end)
     std::uint64_t generation_ = 0;
 };
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <sstream>
 
 #if defined(_OPENMP)
@@ -89,9 +90,15 @@ void Simulation::step() {
     // rebuild, which reorders the particles).
     const bool prepareNow = listFits && cachesCurrent_;
     const integrate::StateScreen screen = guardScreen();
+    const long long nextStep = step_ + 1;
+    const bool rebuildDue = rebuildRequested_ || (params_.reorderInterval > 0 && nextStep % params_.reorderInterval == 0);
+    // The walls of each pair of blocks, updated in the pair loop's first colour by the thread
+    // that runs the pair's first block (neighbours of those walls are final by then).
+    const std::function<void(std::size_t, std::size_t)> walls = [this](std::size_t b, std::size_t e) {
+        walls_.updateRange(ps_, list_, fluid_, params_.bodyForce, b, e);
+    };
     PhaseClock clock(timers_);
     Real moved2 = 0, bad = 0;
-    bool rebuild = false;
     // A throw inside the region (a guard before a rebuild, a force term) must not leave it:
     // kept, the rest of the step skipped by every thread, and rethrown after the region.
     std::exception_ptr failed;
@@ -103,9 +110,11 @@ void Simulation::step() {
         }
     };
     // The whole step in one parallel region, its phases separated by barriers (the main
-    // thread's laps time them): kick + drift (+ EOS and per-particle quantities), the list
-    // rebuild when due (one thread), walls, the pair loop in two colours of blocks, the force
-    // terms (one thread), the second kick with its screen.
+    // thread's laps time them): kick + drift (+ EOS and per-particle quantities); the list
+    // rebuild when due (one thread); the pair loop in two colours of blocks, the walls of each
+    // pair of blocks updated in the first; the force terms (one thread); the second kick with
+    // its screen. Five synchronisations a step (six with force terms), the region's start and
+    // end included: each costs ~2 us on the development machine.
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
 #pragma omp for schedule(static) reduction(max : moved2)
@@ -115,28 +124,32 @@ void Simulation::step() {
             if (prepareNow) fluid_.prepareRange(ps_, params_.bodyForce, true, b, e);
         }
         clock.lap(tIntegrate_);
-#pragma omp single
+        // The rebuild decision, taken by every thread alike (no barrier: nothing changes the
+        // list unless all have decided to rebuild, and then they wait for one another first).
+        const bool rebuild = rebuildDue || list_.needsRebuild(moved2, n);
+#pragma omp master
         {
             time_ += dt;
-            ++step_;
-            rebuild = rebuildRequested_ || list_.needsRebuild(moved2, n) ||
-                      (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0);
+            step_ = nextStep;
+        }
+        if (rebuild) {
+#pragma omp barrier
+#pragma omp single
             // The sort and the list need finite positions inside the box: a bad state stops
             // here with the guards' message, not inside the sort. (The build's own loops run on
             // this thread alone here; rebuilds are hundreds of steps apart.)
-            if (rebuild) guarded([&] {
+            guarded([&] {
                 checkGuards();
                 rebuildNeighbours();
             });
+            if (!failed) simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
         }
         clock.lap(tNeighbours_);
+        if (!failed && !prepareNow && !rebuild)  // the drift's pass had no caches to fill yet
+            simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
+        clock.lap(tPressure_);
         if (!failed) {
-            if (!prepareNow || rebuild)
-                simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
-            clock.lap(tPressure_);
-            walls_.updateShared(ps_, list_, fluid_, params_.bodyForce);
-            clock.lap(tWalls_);
-            fluid_.addPairSums(ps_, list_);
+            fluid_.addPairSums(ps_, list_, walls);
             clock.lap(tFluid_);
             if (!terms_.empty()) {
 #pragma omp single

@@ -247,7 +247,8 @@ void FluidForces::prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCou
     kernels_->prepare(particleArrays(ps, invRho_, pOverRho2_, muIr_), params_.eos, gx, gy, withPressure, begin, end);
 }
 
-void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list) {
+void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
+                              const std::function<void(std::size_t, std::size_t)>& beforePair) {
     using namespace kernels;
     RBCSPH_CHECK(flagsGeneration_ == list.generation() && pairFlags_.size() == ps.size());
     const CubicSpline2D& k = kernel_;
@@ -330,7 +331,9 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list) 
             // The block goes to the thread whose share holds the middle of its work.
             const std::size_t owner = (2 * before + work[b]) * nt / (2 * total);
             before += work[b];
-            if (owner == t) block(list.blockBegin(b), list.blockBegin(b + 1));
+            if (owner != t) continue;
+            if (colour == 0 && beforePair) beforePair(list.blockBegin(b), list.blockBegin(std::min(b + 2, blocks)));
+            block(list.blockBegin(b), list.blockBegin(b + 1));
         }
 #pragma omp barrier
     }

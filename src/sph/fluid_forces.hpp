@@ -13,6 +13,7 @@
 /// results do not depend on the thread count; over a CellList (the reference) each i sums its
 /// own neighbours.
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "core/particles.hpp"
@@ -102,8 +103,12 @@ public:
     /// The pair sums over the list's half list added to drho, ax, ay (prepareRange done on
     /// every particle). Called by every thread of the enclosing parallel region, which it
     /// synchronises with barriers between the two colours of blocks (and at its end), or
-    /// serially. Precondition: prepareList.
-    void addPairSums(ParticleSet& ps, const neighbor::StripList& list);
+    /// serially. Precondition: prepareList. `beforePair(begin, end)`, if given, runs first for
+    /// each pair of blocks b, b + 1 (b even), particles [begin, end), on the thread that runs
+    /// block b, before it: all that block b's and b + 1's particles meet in the first colour is
+    /// there (the Simulation updates the walls of the pair in it: no barrier of their own).
+    void addPairSums(ParticleSet& ps, const neighbor::StripList& list,
+                     const std::function<void(std::size_t, std::size_t)>& beforePair = {});
 
 private:
 
