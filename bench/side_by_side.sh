@@ -7,7 +7,10 @@ set -euo pipefail
 OUT="${1:?output directory}"
 LMP="${LMP:-/tmp/lammps-sph/build/lmp}"
 RBCSPH="${RBCSPH:-build/rbcsph}"
-IN="${IN:-$(cd "$(dirname "$0")/../.." && pwd)/shared/bench/lammps/in.poiseuille}"
+# The shared baseline beside the checkout (/work/main) or beside its worktree's folder (/work/wt/NAME).
+HERE="$(cd "$(dirname "$0")/.." && pwd)"
+for d in "$HERE/../shared" "$HERE/../../shared"; do [ -z "${IN:-}" ] && [ -f "$d/bench/lammps/in.poiseuille" ] && IN="$d/bench/lammps/in.poiseuille"; done
+IN="${IN:?set IN to shared/bench/lammps/in.poiseuille}"
 REPEAT="${REPEAT:-3}"
 SIZES="${SIZES:-5k 20k 80k 320k}"
 THREADS="${THREADS:-1 2}"

@@ -10,15 +10,17 @@
 /// loops that run over batches: sph/fluid_kernels.cpp, boundary/wall_kernels.cpp). A batch of
 /// `kLayout.lanes` lanes is one vector of doubles: lane k holds index lo + k (bit k of loMask)
 /// or hiBase + k (bit k of hiMask). Only this file knows how a target reads and writes them:
-/// - AVX-512 and AVX2 have masked loads and stores that touch only the lanes of the mask: two
-///   of each per array (hiBase may lie below 0: the pointer is formed as an integer, and only
-///   lanes at or above 0 are ever touched);
+/// - AVX-512 and AVX2 have masked loads that touch only the lanes of the mask: two per array
+///   (hiBase may lie below 0: the pointer is formed as an integer, and only lanes at or above
+///   0 are ever touched); AVX-512 also stores j's shares with two masked stores;
 /// - the others (SSE4, NEON, the portable fallback) read whole vectors from batches placed in
-///   bounds (neighbor/batch_layout.hpp) and write j's shares lane by lane, so that no lane
-///   outside the mask is ever written (another thread may own it).
+///   bounds (neighbor/batch_layout.hpp);
+/// - all but AVX-512 write j's shares lane by lane, so that no lane outside the mask is ever
+///   written (another thread may own it).
 #include <hwy/highway.h>
 
 #include <array>
+#include <bit>
 #include <cstdint>
 
 #include "core/types.hpp"
@@ -39,15 +41,24 @@ using DPhase32 = hn::Rebind<std::int32_t, DReal>;
 using DPhase = hn::Rebind<std::int64_t, DReal>;
 using VPhase = hn::Vec<DPhase>;
 
-// Measured on AVX2: vmaskmovpd's loads and stores 3 % faster than whole-vector loads of batches
-// placed in bounds with lane-by-lane stores (1,271 against 1,316 us, 20k pair loop).
+/// Masked loads that touch only the lanes of the mask: AVX-512 and AVX2 (vmaskmovpd).
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL || HWY_TARGET == HWY_AVX2
-inline constexpr bool kMaskedMemory = true;
+inline constexpr bool kMaskedLoads = true;
 #else
-inline constexpr bool kMaskedMemory = false;
+inline constexpr bool kMaskedLoads = false;
+#endif
+/// Masked stores for j's shares: AVX-512 alone. AVX2's vmaskmovpd stores were 3 % faster on
+/// one thread (the 20k pair loop 1,271 against 1,316 us) but 5.7x slower on two (6,743
+/// against 1,189 us on one; two processes each on one thread ran at full speed): on the Zen 5
+/// development machine they stall when another core works nearby. AVX2 writes j's shares lane
+/// by lane, as the targets without masked memory operations do.
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+inline constexpr bool kMaskedStores = true;
+#else
+inline constexpr bool kMaskedStores = false;
 #endif
 /// How this target's batches are packed.
-inline constexpr BatchLayout kLayout{static_cast<std::uint32_t>(hn::MaxLanes(DReal())), !kMaskedMemory};
+inline constexpr BatchLayout kLayout{static_cast<std::uint32_t>(hn::MaxLanes(DReal())), !kMaskedLoads};
 
 class BatchLanes {
 public:
@@ -80,7 +91,7 @@ public:
             return hn::PromoteTo(DPhase(), hn::Vec<DPhase32>{_mm256_mask_loadu_epi32(
                                                _mm256_maskz_loadu_epi32(loBits_, p + lo_), hiBits_, hi(p))});
 #endif
-        if constexpr (kMaskedMemory) {
+        if constexpr (kMaskedLoads) {
             const auto first = hn::MaskedLoad(maskOf(d32, loBits_), d32, p + lo_);
             const auto second = hn::MaskedLoad(maskOf(d32, hiBits_), d32, hi(p));
             return hn::PromoteTo(DPhase(), hn::Or(first, second));
@@ -90,10 +101,42 @@ public:
             return hn::IfThenElseZero(hn::RebindMask(DPhase(), mask()), ph);
         }
     }
-    /// p[index(k)] += v lane k, for the lanes in `m` (a subset of mask()).
-    void addTo(Real* p, VReal v, MReal m) const noexcept { update<false>(p, v, m); }
-    /// p[index(k)] -= v lane k, for the lanes in `m`.
-    void subtractFrom(Real* p, VReal v, MReal m) const noexcept { update<true>(p, v, m); }
+    /// j's shares of a pair term, for the lanes in `m` (a subset of mask()): a[index(k)] += va,
+    /// b[index(k)] -= vb, c[index(k)] -= vc lane k (drho, ax, ay in the pair loop).
+    void share(Real* a, VReal va, Real* b, VReal vb, Real* c, VReal vc, MReal m) const noexcept {
+        const DReal d;
+        if constexpr (kMaskedStores) {
+            // Both runs' lanes in one vector, one operation, a masked store for each run.
+            const MReal mlo = hn::And(m, loM_), mhi = hn::And(m, hiM_);
+            auto update = [&](Real* p, VReal v, bool subtract) {
+                const VReal cur = loadLanes(p, mlo, mhi);
+                const VReal out = subtract ? hn::Sub(cur, v) : hn::Add(cur, v);
+                hn::BlendedStore(out, mlo, d, p + lo_);
+                hn::BlendedStore(out, mhi, d, hi(p));
+            };
+            update(a, va, false);
+            update(b, vb, true);
+            update(c, vc, true);
+        } else {
+            // Lane by lane, the three arrays together (one pass over the mask's bits): the same
+            // operations, so the same rounding, as vector ones.
+            constexpr std::size_t kN = hn::MaxLanes(DReal());
+            alignas(64) Real la[kN], lb[kN], lc[kN];
+            hn::Store(va, d, la);
+            hn::Store(vb, d, lb);
+            hn::Store(vc, d, lc);
+            alignas(8) std::uint8_t bits[8] = {};
+            hn::StoreMaskBits(d, m, bits);
+            for (std::uint32_t k = 0; k < kN; ++k) {
+                if (!(bits[0] >> k & 1u)) continue;
+                const std::uint32_t j =
+                    (loBits_ >> k & 1u) ? lo_ + k : static_cast<std::uint32_t>(hiBase_ + static_cast<std::int32_t>(k));
+                a[j] += la[k];
+                b[j] -= lb[k];
+                c[j] -= lc[k];
+            }
+        }
+    }
 
 private:
     /// Lane k = p[index(k)] for the lanes of lo (first run) and hi (second run).
@@ -104,7 +147,7 @@ private:
         if constexpr (hn::MaxLanes(DReal()) == 8)
             return VReal{_mm512_mask_loadu_pd(_mm512_maskz_loadu_pd(lo.raw, p + lo_), hi.raw, this->hi(p))};
 #endif
-        if constexpr (kMaskedMemory) return hn::IfThenElse(hi, hn::MaskedLoad(hi, d, this->hi(p)), hn::MaskedLoad(lo, d, p + lo_));
+        if constexpr (kMaskedLoads) return hn::IfThenElse(hi, hn::MaskedLoad(hi, d, this->hi(p)), hn::MaskedLoad(lo, d, p + lo_));
         else return hn::IfThenElse(hi, hn::LoadU(d, this->hi(p)), hn::LoadU(d, p + lo_));
     }
     /// The mask of lanes whose bits are set: AVX-512 takes the bits as they are; the others
@@ -135,31 +178,6 @@ private:
         return reinterpret_cast<T*>(reinterpret_cast<std::intptr_t>(p) +
                                     static_cast<std::intptr_t>(hiBase_) * static_cast<std::intptr_t>(sizeof(T)));
     }
-    template <bool Subtract>
-    void update(Real* p, VReal v, MReal m) const noexcept {
-        const DReal d;
-        if constexpr (kMaskedMemory) {
-            // Both runs' lanes in one vector, one operation, a masked store for each run.
-            const MReal mlo = hn::And(m, loM_), mhi = hn::And(m, hiM_);
-            const VReal cur = loadLanes(p, mlo, mhi);
-            const VReal out = Subtract ? hn::Sub(cur, v) : hn::Add(cur, v);
-            hn::BlendedStore(out, mlo, d, p + lo_);
-            hn::BlendedStore(out, mhi, d, hi(p));
-        } else {
-            // Lane by lane: the same operation, so the same rounding, as a vector one.
-            constexpr std::size_t kN = hn::MaxLanes(DReal());
-            alignas(64) Real lanes[kN];
-            hn::Store(v, d, lanes);
-            alignas(8) std::uint8_t bits[8] = {};
-            hn::StoreMaskBits(d, m, bits);
-            for (std::uint32_t k = 0; k < kN; ++k) {
-                if (!(bits[0] >> k & 1u)) continue;
-                Real& t = p[(loBits_ >> k & 1u) ? lo_ + k : static_cast<std::uint32_t>(hiBase_ + static_cast<std::int32_t>(k))];
-                t = Subtract ? t - lanes[k] : t + lanes[k];
-            }
-        }
-    }
-
     std::uint32_t lo_;
     std::int32_t hiBase_;
     std::uint8_t loBits_, hiBits_;

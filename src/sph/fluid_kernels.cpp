@@ -147,9 +147,7 @@ void pairRun(const PairInputs& in, const PairRun& run) {
             sx = hn::IfThenElse(near, hn::Add(sx, six), sx);
             sy = hn::IfThenElse(near, hn::Add(sy, siy), sy);
             // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
-            bl.addTo(drhoOut, mC, store);
-            bl.subtractFrom(axOut, sjx, store);
-            bl.subtractFrom(ayOut, sjy, store);
+            bl.share(drhoOut, mC, axOut, sjx, ayOut, sjy, store);
         }
         // i's own sums join the shares it has had so far (walls keep their zero rates).
         if (!iWall) {
