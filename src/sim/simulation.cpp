@@ -1,16 +1,27 @@
 #include "sim/simulation.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <sstream>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 
 #include "boundary/wall_adami2012.hpp"
 #include "core/error.hpp"
 #include "integrate/kick_drift.hpp"
+#include "simd/chunks.hpp"
 
 namespace rbcsph::sim {
 
 Simulation::Simulation(SimulationParams params, ParticleSet initial)
-    : params_(params), ps_(std::move(initial)), fluid_(params.fluid) {
+    : params_(params), ps_(std::move(initial)), fluid_(params.fluid, params.simdTarget),
+      walls_(fluid_.target()) {
+    params_.simdTarget = fluid_.target();
     RBCSPH_CHECK_GT(params_.dt, 0.0);
     RBCSPH_CHECK_EQ(ps_.rho0.size(), ps_.size());
     for (std::size_t i = 0; i < ps_.size(); ++i) RBCSPH_CHECK_GT(ps_.rho0[i], 0.0);
@@ -28,46 +39,141 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
     tGuards_ = timers_.slot("guards");
 }
 
+void Simulation::setSimdTarget(simd::Target t) {
+    fluid_.setTarget(t);
+    walls_.setTarget(fluid_.target());
+    params_.simdTarget = fluid_.target();
+    if (list_.builtX().size() == ps_.size() && ps_.size() > 0) prepareCaches();  // the batches of the new layout
+}
+
 void Simulation::addForceTerm(std::unique_ptr<ForceTerm> term) { terms_.push_back(std::move(term)); }
 
 void Simulation::initialise() {
     rebuildNeighbours();
     computeForces();
+    cachesCurrent_ = true;
     checkGuards();
 }
 
+namespace {
+/// The step's phase timers inside a parallel region: the main thread adds the time since its
+/// last lap to a slot, right after each barrier (so a phase's time includes the wait for its
+/// slowest thread).
+class PhaseClock {
+public:
+    explicit PhaseClock(Timers& t) : t_(t), last_(std::chrono::steady_clock::now()) {}
+    void lap(std::size_t slot) {
+#if defined(_OPENMP)
+        if (omp_get_thread_num() != 0) return;
+#endif
+        const auto now = std::chrono::steady_clock::now();
+        t_.add(slot, std::chrono::duration<double>(now - last_).count());
+        last_ = now;
+    }
+
+private:
+    Timers& t_;
+    std::chrono::steady_clock::time_point last_;
+};
+}  // namespace
+
 void Simulation::step() {
     const Real dt = params_.dt;
+    const std::size_t n = ps_.size(), chunks = simd::chunkCount(n);
+    const simd::Target target = params_.simdTarget;
     // The drift measures how far the particles moved since the list's build as it moves them.
-    const bool listFits = list_.builtX().size() == ps_.size();
-    Real moved2 = 0;
-    {
-        ScopedTimer t(timers_, tIntegrate_);
-        moved2 = integrate::kickDrift(ps_, params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
-                                      listFits ? list_.builtY().data() : nullptr, params_.wallsMove);
-    }
-    time_ += dt;
-    ++step_;
-    {
-        ScopedTimer t(timers_, tNeighbours_);
-        if (rebuildRequested_ || list_.needsRebuild(moved2, ps_.size()) ||
-            (params_.reorderInterval > 0 && step_ % params_.reorderInterval == 0)) {
-            // The sort and the list need finite positions inside the box: a bad state stops
-            // here with the guards' message, not inside the sort.
-            checkGuards();
-            rebuildNeighbours();
+    const bool listFits = list_.builtX().size() == n;
+    const integrate::KickDriftStep kick{&params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
+                                        listFits ? list_.builtY().data() : nullptr, params_.wallsMove};
+    // The pressure and the pair loop's per-particle quantities follow the drift on the same
+    // chunk while it is in cache, once the list's caches exist (they are redone after a
+    // rebuild, which reorders the particles).
+    const bool prepareNow = listFits && cachesCurrent_;
+    const integrate::StateScreen screen = guardScreen();
+    const long long nextStep = step_ + 1;
+    const bool rebuildDue = rebuildRequested_ || (params_.reorderInterval > 0 && nextStep % params_.reorderInterval == 0);
+    // The walls of each pair of blocks, updated in the pair loop's first colour by the thread
+    // that runs the pair's first block (neighbours of those walls are final by then).
+    const std::function<void(std::size_t, std::size_t)> walls = [this](std::size_t b, std::size_t e) {
+        walls_.updateRange(ps_, list_, fluid_, params_.bodyForce, b, e);
+    };
+    PhaseClock clock(timers_);
+    Real moved2 = 0, bad = 0;
+    // A throw inside the region (a guard before a rebuild, a force term) must not leave it:
+    // kept, the rest of the step skipped by every thread, and rethrown after the region.
+    std::exception_ptr failed;
+    auto guarded = [&failed](auto&& f) {
+        try {
+            f();
+        } catch (...) {
+            failed = std::current_exception();
         }
-    }
-    computeForces();
-    bool screened = false;
+    };
+    // The whole step in one parallel region, its phases separated by barriers (the main
+    // thread's laps time them): kick + drift (+ EOS and per-particle quantities); the list
+    // rebuild when due (one thread); the pair loop in two colours of blocks, the walls of each
+    // pair of blocks updated in the first; the force terms (one thread); the second kick with
+    // its screen. Five synchronisations a step (six with force terms), the region's start and
+    // end included: each costs ~2 us on the development machine.
+#pragma omp parallel if (n >= kParallelMinParticles)
     {
+#pragma omp for schedule(static) reduction(max : moved2)
+        for (std::size_t c = 0; c < chunks; ++c) {
+            const std::size_t b = c * simd::kChunk, e = std::min(n, b + simd::kChunk);
+            moved2 = std::max(moved2, integrate::kickDriftRange(ps_, kick, b, e, target));
+            if (prepareNow) fluid_.prepareRange(ps_, params_.bodyForce, true, b, e);
+        }
+        clock.lap(tIntegrate_);
+        // The rebuild decision, taken by every thread alike (no barrier: nothing changes the
+        // list unless all have decided to rebuild, and then they wait for one another first).
+        const bool rebuild = rebuildDue || list_.needsRebuild(moved2, n);
+#pragma omp master
+        {
+            time_ += dt;
+            step_ = nextStep;
+        }
+        if (rebuild) {
+#pragma omp barrier
+#pragma omp single
+            // The sort and the list need finite positions inside the box: a bad state stops
+            // here with the guards' message, not inside the sort. (The build's own loops run on
+            // this thread alone here; rebuilds are hundreds of steps apart.)
+            guarded([&] {
+                checkGuards();
+                rebuildNeighbours();
+            });
+            if (!failed) simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
+        }
+        clock.lap(tNeighbours_);
+        if (!failed && !prepareNow && !rebuild)  // the drift's pass had no caches to fill yet
+            simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
+        clock.lap(tPressure_);
+        if (!failed) {
+            fluid_.addPairSums(ps_, list_, walls);
+            clock.lap(tFluid_);
+            if (!terms_.empty()) {
+#pragma omp single
+                guarded([&] {
+                    const ForceContext ctx{ps_, params_.box, indexOfId_, time_};
+                    for (auto& term : terms_) term->addForces(ctx);
+                });
+                clock.lap(tTerms_);
+            }
+        }
         // The second kick screens the state it leaves in the same pass; only when something
         // fails the screen do the guards' exact checks run (and name the particle).
-        ScopedTimer t(timers_, tIntegrate_);
-        screened = integrate::kickAndScreen(ps_, 0.5 * dt, guardScreen());
+        if (!failed) {
+#pragma omp for schedule(static) reduction(+ : bad) nowait
+            for (std::size_t c = 0; c < chunks; ++c)
+                bad += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
+                                                     std::min(n, (c + 1) * simd::kChunk), target);
+        }
     }
+    clock.lap(tIntegrate_);
+    if (failed) std::rethrow_exception(failed);
+    cachesCurrent_ = true;
     ScopedTimer t(timers_, tGuards_);
-    if (!screened) checkGuards();
+    if (bad != 0) checkGuards();  // NaN != 0 too
 }
 
 integrate::StateScreen Simulation::guardScreen() const {
@@ -85,6 +191,14 @@ void Simulation::restoreNeighbours(const std::vector<Real>& x0, const std::vecto
     list_.build(params_.box, cutoff, params_.skinFraction * cutoff, x0, y0);
     rebuildRequested_ = false;
     cellsStep_ = -1;
+    prepareCaches();
+}
+
+void Simulation::prepareCaches() {
+    fluid_.prepareList(ps_, list_);
+    walls_.prepareList(ps_, list_);
+    // The per-particle quantities are not yet those of this list's order.
+    cachesCurrent_ = false;
 }
 
 void Simulation::rebuildNeighbours() {
@@ -97,6 +211,7 @@ void Simulation::rebuildNeighbours() {
     ++rebuilds_;
     rebuildRequested_ = false;
     cellsStep_ = -1;
+    prepareCaches();
 }
 
 const neighbor::CellList& Simulation::cells() const {
@@ -142,24 +257,7 @@ void Simulation::checkGuards() const {
     };
     // Fast pass (vectorised, no branches): is anything wrong at all? The same screen as the
     // step's second kick applies, on the state as it is.
-    {
-        const integrate::StateScreen sc = guardScreen();
-        const Real* __restrict x = ps_.x.data();
-        const Real* __restrict y = ps_.y.data();
-        const Real* __restrict vx = ps_.vx.data();
-        const Real* __restrict vy = ps_.vy.data();
-        const Real* __restrict rho = ps_.rho.data();
-        const Real* __restrict ax = ps_.ax.data();
-        const Real* __restrict ay = ps_.ay.data();
-        const Real* __restrict rho0 = ps_.rho0.data();
-        // One reduction (a Real): 0 if every particle passes, > 0 or NaN otherwise.
-        Real bad = 0;
-#pragma omp parallel for simd schedule(static) reduction(+ : bad) firstprivate(sc) if (n >= kParallelMinParticles)
-        for (std::size_t i = 0; i < n; ++i) {
-            bad += sc.rejects(x[i], y[i], vx[i], vy[i], ax[i], ay[i], rho[i], rho0[i]);
-        }
-        if (bad == 0) return;
-    }
+    if (integrate::passesScreen(ps_, guardScreen(), params_.simdTarget)) return;
     // First offending particle (smallest index) for a deterministic message.
     std::size_t i = 0;
     int kind = 0;

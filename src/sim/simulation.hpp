@@ -16,6 +16,7 @@
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
+#include "simd/target.hpp"
 #include "sph/fluid_forces.hpp"
 
 namespace rbcsph::sim {
@@ -38,6 +39,9 @@ struct SimulationParams {
     /// x), or stay in place and carry it as the surface velocity of a body that slides along
     /// itself (a spinning circle, walls of any shape).
     bool wallsMove = true;
+    /// The SIMD target of the vector kernels (one of simd::availableTargets(); 0: the
+    /// process-wide choice, simd::chosenTarget(): the best one, or RBCSPH_SIMD's).
+    simd::Target simdTarget = 0;
 };
 
 class Simulation {
@@ -45,6 +49,9 @@ public:
     Simulation(SimulationParams params, ParticleSet initial);
 
     void addForceTerm(std::unique_ptr<ForceTerm> term);
+    /// Run the vector kernels on SIMD target t from the next step on (one of
+    /// simd::availableTargets(); 0: the process-wide choice). Tests compare targets with it.
+    void setSimdTarget(simd::Target t);
     const std::vector<std::unique_ptr<ForceTerm>>& forceTerms() const noexcept { return terms_; }
     /// Compute pressures, wall states and accelerations of the initial state (a^0).
     void initialise();
@@ -86,6 +93,8 @@ public:
 private:
     void computeForces();
     void rebuildNeighbours();
+    /// The fluid's and the walls' caches of a new list (serial), after each build.
+    void prepareCaches();
 
     SimulationParams params_;
     ParticleSet ps_;
@@ -102,6 +111,9 @@ private:
     long long step_ = 0;
     long long rebuilds_ = 0;
     bool rebuildRequested_ = true;
+    /// The pair loop's per-particle quantities (FluidForces) are those of the particles' current
+    /// order, so the step may update them in the drift's pass.
+    bool cachesCurrent_ = false;
 };
 
 }  // namespace rbcsph::sim
