@@ -359,7 +359,7 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
     if (ck) restoreSimulation(s, *ck);
     else s.initialise();
 
-    RunOutput out(opt.out, c.channel.writeFrames, ck);
+    RunOutput out(opt.out, c.channel.writeFrames, c.channel.spacing, ck);
     const std::vector<io::CsvColumn> cellColumns{{"time", "s"},
                                                  {"x", "m"},
                                                  {"y", "m"},
@@ -455,7 +455,8 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
     io::Json summary = cellSummary(c, bc, s, rows);
     summary.set("clamped_bend_angles", membraneForce->clampedAnglesTotal())
         .set("final_energy_J_per_m", membraneForce->energies().total())
-        .set("timing", timingJson(s, wall, s.stepCount()));
+        .set("discretisation", out.discretisationJson())
+        .set("timing", timingJson(s, wall, s.stepCount()).set("discretisation_seconds", out.discretisationSeconds()));
     summary.write(opt.out / "summary.json");
     runInfo.set("end_time", io::utcNow());
     runInfo.write(opt.out / "run.json");

@@ -46,7 +46,7 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
     sim::Simulation s(b.params, ck ? ck->particles : std::move(b.particles));
     if (ck) restoreSimulation(s, *ck);
     else s.initialise();
-    RunOutput out(opt.out, c.writeFrames, ck);
+    RunOutput out(opt.out, c.writeFrames, c.spacing, ck);
     if (!ck) guardTimeStep(b.params.dt, b.limits.smallest(), b.limits.limiting(), c.checkStability, out, s);
     const std::vector<io::CsvColumn> profileColumns{
         {"time", "s"}, {"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"count", "1"}};
@@ -123,7 +123,8 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
         .set("final_error_linf", linf.back())
         .set("steady_error_l2", steady.l2)
         .set("steady_error_linf", steady.linf)
-        .set("timing", timingJson(s, wall, steps));
+        .set("discretisation", out.discretisationJson())
+        .set("timing", timingJson(s, wall, steps).set("discretisation_seconds", out.discretisationSeconds()));
     summary.write(opt.out / "summary.json");
     runInfo.set("end_time", io::utcNow());
     runInfo.write(opt.out / "run.json");

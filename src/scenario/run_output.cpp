@@ -16,14 +16,56 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<io::CsvColumn> kSeriesColumns{{"time", "s"},
-                                                {"step", "1"},
-                                                {"kinetic_energy", "J/m"},
-                                                {"max_speed", "m/s"},
-                                                {"density_error_max", "1"},
-                                                {"density_error_mean", "1"},
-                                                {"momentum_x", "kg/s"},
-                                                {"momentum_y", "kg/s"}};
+/// series.csv: the run's totals, then the discretisation's quality (analysis/discretisation.hpp;
+/// distances in units of the lattice spacing dx, density deviations per phase, 0 for a phase
+/// the case does not have).
+std::vector<io::CsvColumn> seriesColumns() {
+    std::vector<io::CsvColumn> c{{"time", "s"},
+                                 {"step", "1"},
+                                 {"kinetic_energy", "J/m"},
+                                 {"max_speed", "m/s"},
+                                 {"density_error_max", "1"},
+                                 {"density_error_mean", "1"},
+                                 {"momentum_x", "kg/s"},
+                                 {"momentum_y", "kg/s"},
+                                 {"nn_min", "dx"},
+                                 {"nn_p1", "dx"},
+                                 {"nn_median", "dx"},
+                                 {"empty_disc", "dx"}};
+    for (Phase p : analysis::kDensityPhases) {
+        const std::string name(phaseName(p));
+        c.push_back({name + "_density_dev_p99", "1"});
+        c.push_back({name + "_density_dev_max", "1"});
+        c.push_back({name + "_density_mean_dev", "1"});
+    }
+    return c;
+}
+
+/// The worst discretisation so far as a flat array (checkpoints) and back.
+std::vector<Real> flatten(const analysis::DiscretisationQuality& q, Real firstTime) {
+    std::vector<Real> v{static_cast<Real>(q.fluidCount), q.nnMin, q.nnP1, q.nnMedian, q.emptyDisc};
+    for (const auto& d : q.density) v.insert(v.end(), {static_cast<Real>(d.count), d.p99, d.max, d.mean});
+    v.push_back(firstTime);
+    return v;
+}
+analysis::DiscretisationQuality unflatten(const std::vector<Real>& v, Real& firstTime) {
+    analysis::DiscretisationQuality q;
+    RBCSPH_CHECK_EQ(v.size(), 6 + 4 * q.density.size());
+    q.fluidCount = static_cast<std::size_t>(v[0]);
+    q.nnMin = v[1];
+    q.nnP1 = v[2];
+    q.nnMedian = v[3];
+    q.emptyDisc = v[4];
+    for (std::size_t k = 0; k < q.density.size(); ++k) {
+        auto& d = q.density[k];
+        d.count = static_cast<std::size_t>(v[5 + 4 * k]);
+        d.p99 = v[6 + 4 * k];
+        d.max = v[7 + 4 * k];
+        d.mean = v[8 + 4 * k];
+    }
+    firstTime = v.back();
+    return q;
+}
 
 // The one piece of process-wide state: signal handlers can only talk through a flag. It is
 // read and cleared by the loop that installed the handlers.
@@ -104,11 +146,13 @@ io::CsvWriter openRunCsv(const fs::path& file, const std::vector<io::CsvColumn>&
     return resume ? io::CsvWriter(file, columns, resume->time) : io::CsvWriter(file, columns);
 }
 
-RunOutput::RunOutput(const fs::path& dir, bool frames, const io::Checkpoint* resume)
-    : dir_(dir), frames_(frames), pvd_(dir / "run.pvd") {
+RunOutput::RunOutput(const fs::path& dir, bool frames, Real spacing, const io::Checkpoint* resume)
+    : dir_(dir), frames_(frames), spacing_(spacing), pvd_(dir / "run.pvd") {
+    RBCSPH_CHECK_GT(spacing_, 0.0);
     if (frames_) fs::create_directories(dir_ / "frames");
-    csv_ = std::make_unique<io::CsvWriter>(openRunCsv(dir / "series.csv", kSeriesColumns, resume));
+    csv_ = std::make_unique<io::CsvWriter>(openRunCsv(dir / "series.csv", seriesColumns(), resume));
     if (!resume) return;
+    worst_ = unflatten(checkpointArray(*resume, "output.discretisation_worst"), worstFirstTime_);
     frameTimes_ = checkpointArray(*resume, "output.frame_times");
     frameIndex_ = static_cast<int>(frameTimes_.size());
     std::vector<std::pair<Real, std::string>> entries;
@@ -117,7 +161,39 @@ RunOutput::RunOutput(const fs::path& dir, bool frames, const io::Checkpoint* res
     pvd_.setEntries(entries);
 }
 
-void RunOutput::save(io::Checkpoint& c) const { c.extra["output.frame_times"] = frameTimes_; }
+void RunOutput::save(io::Checkpoint& c) const {
+    c.extra["output.frame_times"] = frameTimes_;
+    c.extra["output.discretisation_worst"] = flatten(worst_, worstFirstTime_);
+}
+
+io::Json RunOutput::discretisationJson() const {
+    const auto& w = worst_;
+    const auto& t = thresholds_;
+    io::Json worst;
+    worst.set("nn_min_dx", w.nnMin).set("nn_p1_dx", w.nnP1).set("nn_median_dx", w.nnMedian).set("empty_disc_dx", w.emptyDisc);
+    for (std::size_t k = 0; k < w.density.size(); ++k) {
+        if (w.density[k].count == 0) continue;
+        const std::string name(phaseName(analysis::kDensityPhases[k]));
+        worst.set(name + "_density_dev_p99", w.density[k].p99)
+            .set(name + "_density_dev_max", w.density[k].max)
+            .set(name + "_density_mean_dev", w.density[k].mean);
+    }
+    io::Json th;
+    th.set("nn_p1_at_least_dx", t.nnP1Min)
+        .set("nn_min_at_least_dx", t.nnMin)
+        .set("empty_disc_at_most_dx", t.emptyDiscMax)
+        .set("density_dev_p99_at_most", t.densityP99Max)
+        .set("density_dev_max_at_most", t.densityMaxMax);
+    std::string violations;
+    for (const auto& v : analysis::thresholdViolations(w, t)) violations += (violations.empty() ? "" : "; ") + v;
+    io::Json j;
+    j.set("worst", worst)
+        .set("thresholds", th)
+        .set("within_thresholds", violations.empty())
+        .set("violations", violations)
+        .set("first_violation_time_s", worstFirstTime_);
+    return j;
+}
 
 void RunOutput::frame(const sim::Simulation& s) {
     if (frames_) {
@@ -146,9 +222,25 @@ void RunOutput::series(const sim::Simulation& s) {
         py += ps.mass[i] * ps.vy[i];
         ++nf;
     }
-    csv_->row({s.time(), static_cast<Real>(s.stepCount()), ke, vmax, emax, nf ? esum / static_cast<Real>(nf) : 0.0, px,
-               py});
+    const auto t0 = std::chrono::steady_clock::now();
+    const analysis::DiscretisationQuality q = analysis::measureDiscretisation(ps, s.cells(), spacing_);
+    measureSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<Real> row{s.time(), static_cast<Real>(s.stepCount()), ke, vmax, emax,
+                          nf ? esum / static_cast<Real>(nf) : 0.0, px, py, q.nnMin, q.nnP1, q.nnMedian, q.emptyDisc};
+    for (const auto& d : q.density) row.insert(row.end(), {d.p99, d.max, d.mean});
+    csv_->row(row);
     csv_->flush();
+    worst_ = analysis::worstOf(worst_, q);
+    const auto violations = analysis::thresholdViolations(q, thresholds_);
+    if (!violations.empty() && worstFirstTime_ < 0) {
+        // Once per run: the first frame past a threshold (series.csv has every frame).
+        worstFirstTime_ = s.time();
+        std::string what;
+        for (const auto& v : violations) what += (what.empty() ? "" : "; ") + v;
+        std::fprintf(stderr, "rbcsph: warning: discretisation at t = %.4g s: %s (issue 17 thresholds; every frame in "
+                             "series.csv, the worst in summary.json)\n",
+                     s.time(), what.c_str());
+    }
 }
 
 double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& opt, const io::Checkpoint* resume) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/discretisation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/csv_writer.hpp"
@@ -51,26 +52,40 @@ void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c);
 io::CsvWriter openRunCsv(const std::filesystem::path& file, const std::vector<io::CsvColumn>& columns,
                          const io::Checkpoint* resume);
 
-/// Frames (frames/frame_NNNNNN.vtu listed in run.pvd) and series.csv.
+/// Frames (frames/frame_NNNNNN.vtu listed in run.pvd) and series.csv, with the quality of
+/// the discretisation at every frame (analysis/discretisation.hpp, issue 17).
 class RunOutput {
 public:
     /// New run, or (resume) continue after the frames and series rows up to `resume->time`.
-    RunOutput(const std::filesystem::path& dir, bool frames, const io::Checkpoint* resume = nullptr);
+    /// spacing: the lattice spacing dx (m), the unit of the discretisation columns.
+    RunOutput(const std::filesystem::path& dir, bool frames, Real spacing, const io::Checkpoint* resume = nullptr);
     /// Write a frame of the current state (if frames are on) and a series row.
     void frame(const sim::Simulation& s);
-    /// Series row: time, kinetic energy, max speed, density error, momentum.
+    /// Series row: time, kinetic energy, max speed, density error, momentum, and the
+    /// discretisation's quality; the first time a threshold is passed, one warning line on
+    /// stderr.
     void series(const sim::Simulation& s);
     int frameCount() const { return frameIndex_; }
-    /// Counters to keep in a checkpoint.
+    /// Counters and the worst discretisation so far, to keep in a checkpoint.
     void save(io::Checkpoint& c) const;
+    /// summary.json's "discretisation": the worst of every frame, the thresholds, whether they
+    /// were kept, when one was first passed.
+    io::Json discretisationJson() const;
+    /// Wall-clock seconds spent measuring the discretisation (summary.json's timing).
+    double discretisationSeconds() const noexcept { return measureSeconds_; }
 
 private:
     std::filesystem::path dir_;
     bool frames_;
+    Real spacing_;
     io::PvdWriter pvd_;
     std::unique_ptr<io::CsvWriter> csv_;
     int frameIndex_ = 0;
     std::vector<Real> frameTimes_;
+    analysis::DiscretisationThresholds thresholds_{};
+    analysis::DiscretisationQuality worst_{};
+    Real worstFirstTime_ = -1;  ///< time of the first frame past a threshold (-1: none yet)
+    double measureSeconds_ = 0;
 };
 
 /// The step loop of a run: frames every `frameInterval`, samples every `sampleInterval` (both
