@@ -30,4 +30,12 @@ Real soundSpeedMorris1997(Real velocity, Real length, Real nu, Real bodyForce, R
     return std::sqrt(c2);
 }
 
+Real membranePressureJump(Real stress, Real halfLength, Real curvature) {
+    return std::fabs(stress) * halfLength * curvature;
+}
+
+Real soundSpeedForPressure(Real pressure, Real density, Real delta) {
+    return std::sqrt(std::fabs(pressure) / (density * delta));
+}
+
 }  // namespace rbcsph::integrate

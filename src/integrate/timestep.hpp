@@ -23,4 +23,15 @@ TimeStepLimits timeStepLimits(Real h, Real c, Real nuMax, Real accelMax);
 /// density variation). V: velocity scale (m/s), L: length scale (m), F: body force (m/s^2).
 Real soundSpeedMorris1997(Real velocity, Real length, Real nu, Real bodyForce, Real delta = 0.01);
 
+/// The pressure jump across a membrane (Pa) that a viscous flow loads (docs/equations.md
+/// section 9): the flow's shear stress tau (Pa) acting over a cell of half-length a (m) puts a
+/// tension T = tau a (N/m) in its membrane (the force balance of half the cell), and the
+/// membrane carries T kappa across it where it is most curved (Laplace; kappa in 1/m).
+Real membranePressureJump(Real stress, Real halfLength, Real curvature);
+
+/// The sound speed (m/s) that keeps the density of a fluid of density rho (kg/m^3) within
+/// delta of rho0 under a pressure difference dp (Pa) (linear EOS: dp = c^2 rho delta):
+/// c = sqrt(dp / (rho delta)).
+Real soundSpeedForPressure(Real pressure, Real density, Real delta = 0.01);
+
 }  // namespace rbcsph::integrate

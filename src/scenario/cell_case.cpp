@@ -21,13 +21,20 @@ namespace rbcsph::scenario {
 namespace fs = std::filesystem;
 
 namespace {
+/// The density variation the membrane's pressure jump may cause (the sound speed's membrane
+/// term, docs/equations.md section 9): half of Morris' 1 %, because the jump is the largest
+/// pressure of the field, not its scale, and the thresholds of issue 17 hold the 99th
+/// percentile of the deviation to 1 % (measured: at 1 % the cytoplasm's reached 0.95 %).
+constexpr Real kMembraneDensityVariation = 0.005;
+
 void readCellKeys(io::Config& cfg, const ChannelCase& ch, CellCase& c);
 CellCase checkCellCase(const io::Config& cfg, CellCase& c);
 }  // namespace
 
 CellCase parseCellCase(io::Config& cfg) {
     CellCase c;
-    c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readCellKeys(cfg, ch, c); });
+    // A cell case shifts its fluid by default (issue 17; "none" is the paper's plain scheme).
+    c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readCellKeys(cfg, ch, c); }, "shifting");
     return checkCellCase(cfg, c);
 }
 
@@ -73,6 +80,19 @@ CellCase checkCellCase(const io::Config& cfg, CellCase& c) {
     return c;
 }
 }  // namespace
+
+Real maxRingCurvature(const std::vector<Vec2>& ring) {
+    const std::size_t n = ring.size();
+    Real best = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 p = ring[(i + n - 1) % n], q = ring[i], r = ring[(i + 1) % n];
+        const Real ax = q.x - p.x, ay = q.y - p.y, bx = r.x - q.x, by = r.y - q.y;
+        const Real la = std::hypot(ax, ay), lb = std::hypot(bx, by);
+        const Real turn = std::fabs(std::atan2(ax * by - ay * bx, ax * bx + ay * by));
+        best = std::max(best, turn / (0.5 * (la + lb)));
+    }
+    return best;
+}
 
 BuiltCell buildCell(const CellCase& c) {
     BuiltCell out;
@@ -158,6 +178,29 @@ BuiltCell buildCell(const CellCase& c) {
     for (const auto& name : c.drivenPhases) {
         const Phase which = name == "plasma" ? Phase::Plasma : name == "cytoplasm" ? Phase::Cytoplasm : Phase::Membrane;
         p.bodyForce[static_cast<std::size_t>(which)] = g;
+    }
+
+    // Sound speed "auto": Morris 1997 from the flow (buildChannel), or more where the membrane's
+    // pressure jump needs it (docs/equations.md section 9): the cell-free flow's wall shear
+    // stress tau (Couette mu dU/W, Poiseuille rho F W/2) over half the cell, a, is the
+    // membrane's tension, T = tau a, and T kappa_max its Laplace jump.
+    {
+        Real far = 0;
+        for (const auto& r : ring)
+            for (const auto& s : ring) far = std::max(far, std::hypot(r.x - s.x, r.y - s.y));
+        out.halfLength = 0.5 * far;
+        out.maxCurvature = maxRingCurvature(ring);
+        const ChannelCase& ch = c.channel;
+        out.flowStress = std::max(ch.viscosity * std::fabs(ch.topVelocity - ch.bottomVelocity) / ch.width,
+                                  ch.density * std::fabs(ch.bodyForce) * ch.width / 2);
+        out.pressureJump = integrate::membranePressureJump(out.flowStress, out.halfLength, out.maxCurvature);
+        const Real rhoMin = std::min({ch.density, c.cytoplasmDensity, c.membraneDensity});
+        out.soundSpeedFlow = b.soundSpeed;
+        out.soundSpeedMembrane = integrate::soundSpeedForPressure(out.pressureJump, rhoMin, kMembraneDensityVariation);
+        if (b.soundSpeedAuto) {
+            b.soundSpeed = std::max(out.soundSpeedFlow, out.soundSpeedMembrane);
+            p.fluid.eos.c = b.soundSpeed;
+        }
     }
 
     // Repulsion (Monaghan 1994, the paper's Lennard-Jones barrier): fluid <-> membrane on both
@@ -300,6 +343,15 @@ io::Json cellSummary(const CellCase& c, const BuiltCell& bc, const sim::Simulati
         .set("cytoplasm_filled_area_m2", bc.filledArea)
         .set("membrane_enclosed_area_m2", bc.membraneArea)
         .set("sound_speed_m_per_s", bc.base.soundSpeed)
+        .set("sound_speed_choice", bc.base.soundSpeedAuto ? "auto" : "given")
+        .set("sound_speed_flow_m_per_s", bc.soundSpeedFlow)
+        .set("sound_speed_membrane_m_per_s", bc.soundSpeedMembrane)
+        .set("membrane_pressure_jump_Pa", bc.pressureJump)
+        .set("flow_stress_Pa", bc.flowStress)
+        .set("cell_half_length_m", bc.halfLength)
+        .set("membrane_max_curvature_per_m", bc.maxCurvature)
+        .set("regularisation", c.channel.regularisation)
+        .set("shifts_capped", s.shiftsCapped())
         .set("dt_s", s.dt())
         .set("dt_choice", bc.base.dtChoice)
         .set("membrane_time_step_limit_s", bc.membraneTimeStep)
@@ -347,10 +399,12 @@ int runCellCase(io::Config& cfg, const RunOptions& opt) {
     std::fprintf(stderr,
                  "rbcsph: cell: %zu membrane, %zu cytoplasm, %zu plasma, %zu wall particles (%zu lattice sites "
                  "cleared); cytoplasm fills %.4g um^2 of the %.4g um^2 enclosed\n"
-                 "rbcsph: c = %.4g m/s (%s); dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g, force %.3g, membrane "
-                 "%.3g s\n",
+                 "rbcsph: c = %.4g m/s (%s; flow %.3g, membrane %.3g m/s for its jump tau a kappa = %.3g Pa); "
+                 "regularisation %s\n"
+                 "rbcsph: dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g, force %.3g, membrane %.3g s\n",
                  bc.membraneCount, bc.cytoplasmCount, bc.plasmaCount, bc.wallCount, bc.removed, bc.filledArea * 1e12,
-                 bc.membraneArea * 1e12, b.soundSpeed, b.soundSpeedAuto ? "auto, Morris 1997" : "given", b.params.dt,
+                 bc.membraneArea * 1e12, b.soundSpeed, b.soundSpeedAuto ? "auto" : "given", bc.soundSpeedFlow,
+                 bc.soundSpeedMembrane, bc.pressureJump, c.channel.regularisation.c_str(), b.params.dt,
                  b.dtChoice.c_str(), b.limits.cfl, b.limits.viscous, b.limits.force, bc.membraneTimeStep);
 
     CellSimulation cs = makeCellSimulation(c, bc, ck ? ck->particles : std::move(b.particles));

@@ -51,7 +51,18 @@ struct BuiltCell {
     Real filledArea = 0;           ///< cytoplasm particles x dx^2 (m^2)
     Real membraneArea = 0;         ///< enclosed area of the ring at t = 0 (m^2)
     Real membraneTimeStep = 0;     ///< stability limit of the membrane springs (s)
+    /// The sound speed's membrane term (fluid.sound_speed = "auto"; docs/equations.md section 9):
+    Real flowStress = 0;           ///< tau: the cell-free flow's wall shear stress (Pa)
+    Real halfLength = 0;           ///< a: half the rest shape's largest chord (m)
+    Real maxCurvature = 0;         ///< kappa: the rest shape's largest curvature (1/m)
+    Real pressureJump = 0;         ///< dp = tau a kappa (Pa)
+    Real soundSpeedFlow = 0;       ///< Morris 1997 from the flow alone (m/s)
+    Real soundSpeedMembrane = 0;   ///< sqrt(dp / (rho0_min delta)) (m/s)
 };
+
+/// The largest curvature of a closed ring (1/m): turning angle over the mean of the two
+/// spring lengths at each point.
+Real maxRingCurvature(const std::vector<Vec2>& ring);
 
 /// Rest shape (relaxed now or loaded), rotated and placed; lattice filled (paper Figure 4).
 /// The membrane particles get ids 0..n-1 in ring order (particle 0 is the tagged one).

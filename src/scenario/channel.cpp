@@ -16,6 +16,11 @@ namespace {
 /// particle count from 4e4 to 6.4e5 particles; rounded up for the neighbour cells' growth.
 constexpr double kBytesPerParticle = 256.0;
 
+/// The cap on one shift (sph::ShiftingParams::maxShift), in dx: about ten times the shift of a
+/// particle next to a hole at the cell cases' D tau (docs/equations.md section 15), and a third
+/// of the half skin after which the neighbour ranges are rebuilt.
+constexpr Real kMaxShiftOverDx = 0.02;
+
 /// A count or size for a message: "%.4g" (std::to_string(1e300) would print 301 digits).
 std::string shortNumber(double v) {
     char b[32];
@@ -37,7 +42,13 @@ int latticeCount(const io::Config& cfg, const char* key, Real extent, Real spaci
 }
 }  // namespace
 
-ChannelCase parseChannelCase(io::Config& cfg, const std::function<void(const ChannelCase&)>& readMoreKeys) {
+const std::vector<std::string>& regularisationNames() {
+    static const std::vector<std::string> names{"none", "shifting"};
+    return names;
+}
+
+ChannelCase parseChannelCase(io::Config& cfg, const std::function<void(const ChannelCase&)>& readMoreKeys,
+                             const std::string& defaultRegularisation) {
     using io::Bounds;
     ChannelCase c;
     c.length = cfg.requiredReal("domain.length", Bounds::positive());
@@ -49,6 +60,9 @@ ChannelCase parseChannelCase(io::Config& cfg, const std::function<void(const Cha
     c.eos = cfg.string("fluid.eos", "linear", sph::eosNames());
     c.backgroundPressure = cfg.real("fluid.background_pressure", 0.0, Bounds::nonNegative());
     c.hOverDx = cfg.real("sph.h_over_dx", 1.3, Bounds::closed(1.0, 2.0));
+    c.regularisation = cfg.string("sph.regularisation", defaultRegularisation, regularisationNames());
+    c.shiftingInterval = static_cast<int>(cfg.integer("sph.shifting_interval", 20, 1, 1000));
+    c.shiftingCoefficient = cfg.real("sph.shifting_coefficient", sph::kShiftingA, {0.0, 100.0, true, false});
     c.bodyForce = cfg.real("drive.body_force", 0.0);
     c.bottomVelocity = cfg.real("walls.bottom_velocity", 0.0);
     c.topVelocity = cfg.real("walls.top_velocity", 0.0);
@@ -123,6 +137,7 @@ BuiltChannel buildChannel(const ChannelCase& c) {
 
     // Sound speed: given, or Morris 1997 from the flow's own scales.
     const Real peak = analysis::channelPeakSpeed(c.bodyForce, c.bottomVelocity, c.topVelocity, b.nu, c.width);
+    b.velocityScale = peak;
     b.soundSpeedAuto = !c.soundSpeed.has_value();
     b.soundSpeed = c.soundSpeed ? *c.soundSpeed
                                 : integrate::soundSpeedMorris1997(peak, c.width, b.nu, std::fabs(c.bodyForce));
@@ -133,6 +148,16 @@ BuiltChannel buildChannel(const ChannelCase& c) {
     p.fluid.eos = sph::Eos{sph::eosFromName(c.eos), b.soundSpeed, c.backgroundPressure};
     p.fluid.setRepulsion(Phase::Plasma, Phase::Wall, sph::RepulsionMonaghan1994{c.wallRepulsion, dx});
     p.bodyForce[static_cast<std::size_t>(Phase::Plasma)] = Vec2{c.bodyForce, 0.0};
+    if (c.regularisation == "shifting") {
+        // Sun et al. 2017: dr = -CFL Ma (2h)^2 (...) per step of dt, i.e. D = A h U with A = 4 and U
+        // the flow's velocity scale; applied every `interval` steps with tau = interval dt.
+        sph::ShiftingParams sp;
+        sp.diffusivity = c.shiftingCoefficient * h * peak;
+        sp.interval = c.shiftingInterval;
+        sp.spacing = dx;
+        sp.maxShift = kMaxShiftOverDx * dx;
+        p.shifting = sp;
+    }
 
     b.limits = integrate::timeStepLimits(h, b.soundSpeed, b.nu, std::fabs(c.bodyForce));
     if (c.dt) {

@@ -4,6 +4,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/particles.hpp"
 #include "integrate/timestep.hpp"
@@ -23,6 +24,12 @@ struct ChannelCase {
     std::string eos = "linear";  ///< fluid.eos
     Real backgroundPressure = 0; ///< fluid.background_pressure (Pa)
     Real hOverDx = 1.3;          ///< sph.h_over_dx: smoothing length / spacing
+    /// sph.regularisation: "none" (the paper's plain scheme) or "shifting" (Sun et al. 2017
+    /// particle shifting of the fluid; sph/shifting_sun2017.hpp); default "none" for a
+    /// channel, "shifting" for a cell.
+    std::string regularisation = "none";
+    int shiftingInterval = 20;   ///< sph.shifting_interval: steps between shifts
+    Real shiftingCoefficient = 4;  ///< sph.shifting_coefficient: A in D = A h U (Sun et al. 2017: 4)
     Real bodyForce = 0;          ///< drive.body_force (m/s^2 along +x)
     Real bottomVelocity = 0;     ///< walls.bottom_velocity (m/s)
     Real topVelocity = 0;        ///< walls.top_velocity (m/s)
@@ -45,8 +52,13 @@ struct ChannelCase {
 /// Throws UserError.
 /// `readMoreKeys`, if given, reads the keys of a case built on a channel (e.g. the cell case)
 /// after the channel's own keys and before unknown keys are rejected.
+/// `defaultRegularisation`: the default of sph.regularisation for this kind of case.
 ChannelCase parseChannelCase(io::Config& cfg,
-                             const std::function<void(const ChannelCase&)>& readMoreKeys = {});
+                             const std::function<void(const ChannelCase&)>& readMoreKeys = {},
+                             const std::string& defaultRegularisation = "none");
+
+/// The names sph.regularisation takes.
+const std::vector<std::string>& regularisationNames();
 
 /// UserError if end / dt exceeds limits.max_steps (done in parseChannelCase for a given dt; call
 /// it with the chosen dt when dt = "auto", before touching the file system).
@@ -61,6 +73,7 @@ struct BuiltChannel {
     integrate::TimeStepLimits limits;
     std::string dtChoice;  ///< how dt was chosen, for the log
     Real nu = 0;
+    Real velocityScale = 0;  ///< the flow's peak speed without a cell (m/s): Morris' V, shifting's U
 };
 
 /// Lattice of plasma particles in [0, length) x [0, width) at spacing dx (offset dx/2), wall

@@ -111,6 +111,8 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
         .set("wall_layers", b.wallLayers)
         .set("smoothing_length_m", b.params.fluid.h)
         .set("sound_speed_m_per_s", b.soundSpeed)
+        .set("regularisation", c.regularisation)
+        .set("shifts_capped", s.shiftsCapped())
         .set("dt_s", dt)
         .set("dt_limit", b.limits.limiting())
         .set("dt_limits_s", io::Json().set("cfl", b.limits.cfl).set("viscous", b.limits.viscous).set("force", b.limits.force))

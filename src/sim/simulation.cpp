@@ -26,6 +26,8 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
     tTerms_ = timers_.slot("membrane+coupling");
     tIntegrate_ = timers_.slot("integration");
     tGuards_ = timers_.slot("guards");
+    tRegularisation_ = timers_.slot("regularisation");
+    if (params_.shifting) shifting_.emplace(*params_.shifting, fluid_.kernel());
 }
 
 void Simulation::addForceTerm(std::unique_ptr<ForceTerm> term) { terms_.push_back(std::move(term)); }
@@ -66,8 +68,16 @@ void Simulation::step() {
         ScopedTimer t(timers_, tIntegrate_);
         screened = integrate::kickAndScreen(ps_, 0.5 * dt, guardScreen());
     }
-    ScopedTimer t(timers_, tGuards_);
-    if (!screened) checkGuards();
+    {
+        ScopedTimer t(timers_, tGuards_);
+        if (!screened) checkGuards();
+    }
+    // Regularisation: the fluid particles shifted on the list the forces used (valid here); the
+    // next drift measures the shift with its own displacement since the list's build.
+    if (shifting_ && shifting_->due(step_)) {
+        ScopedTimer t(timers_, tRegularisation_);
+        shiftsCapped_ += static_cast<long long>(shifting_->shift(ps_, list_, shifting_->params().interval * dt));
+    }
 }
 
 integrate::StateScreen Simulation::guardScreen() const {

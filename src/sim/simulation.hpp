@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
 #include "sph/fluid_forces.hpp"
+#include "sph/shifting_sun2017.hpp"
 
 namespace rbcsph::sim {
 
@@ -38,6 +40,9 @@ struct SimulationParams {
     /// x), or stay in place and carry it as the surface velocity of a body that slides along
     /// itself (a spinning circle, walls of any shape).
     bool wallsMove = true;
+    /// Particle shifting (Sun et al. 2017; sph/shifting_sun2017.hpp), every shifting.interval
+    /// steps; none: the paper's plain scheme.
+    std::optional<sph::ShiftingParams> shifting;
 };
 
 class Simulation {
@@ -64,6 +69,10 @@ public:
     const neighbor::StripList& neighbours() const noexcept { return list_; }
     /// Neighbour-list builds so far (the first one in initialise()).
     long long neighbourBuilds() const noexcept { return rebuilds_; }
+    /// Shifts limited by their cap so far (sph::ShiftingParams::maxShift); a count for the
+    /// summary, kept in checkpoints (setShiftsCapped).
+    long long shiftsCapped() const noexcept { return shiftsCapped_; }
+    void setShiftsCapped(long long n) noexcept { shiftsCapped_ = n; }
     const Timers& timers() const noexcept { return timers_; }
     Timers& timers() noexcept { return timers_; }
     /// The neighbour ranges are state: the positions they were built from go into checkpoints,
@@ -94,10 +103,12 @@ private:
     mutable long long cellsStep_ = -1;
     sph::FluidForces fluid_;
     boundary::WallsAdami2012 walls_;  ///< caches per list build, rebuilt from the list alone
+    std::optional<sph::ShiftingSun2017> shifting_;  ///< scratch sums only: no state
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
     Timers timers_;
-    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_;
+    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_, tRegularisation_;
+    long long shiftsCapped_ = 0;
     Real time_ = 0;
     long long step_ = 0;
     long long rebuilds_ = 0;

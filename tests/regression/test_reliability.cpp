@@ -210,6 +210,21 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
     expectSameOutputs(two, twoAgain);
 }
 
+TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResultsWithParticleShifting) {
+    // The shear cell (2,416 particles: the loops run in parallel) with its default particle
+    // shifting (sph/shifting_sun2017.cpp: a half-list pass of its own, blocks in two colours):
+    // 460 steps, 23 shifts. Bound: 0 ulp, as above.
+    const std::vector<std::string> args{"--set", "time.end=4e-6", "--set", "output.interval=1e-6", "--set",
+                                        "output.cell_interval=1e-6", "--no-plots"};
+    const fs::path one = scratch("s1"), two = scratch("s2");
+    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", one.string(), "--threads", "1"}, args), one.string() + ".log"),
+              0);
+    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", two.string(), "--threads", "2"}, args), two.string() + ".log"),
+              0);
+    EXPECT_NE(slurp(one / "summary.json").find("\"regularisation\": \"shifting\""), std::string::npos);
+    expectSameOutputs(one, two);
+}
+
 TEST(Restart, ExtendingAFinishedRunWithALaterEndEqualsTheLongerRun) {
     // `rbcsph run --resume DIR --set time.end=T` continues a finished run from its last
     // checkpoint; the result is the run that had asked for T from the start.

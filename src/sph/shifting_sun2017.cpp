@@ -1,0 +1,101 @@
+#include "sph/shifting_sun2017.hpp"
+
+#include "core/error.hpp"
+
+namespace rbcsph::sph {
+
+namespace {
+constexpr auto kWall = static_cast<std::int32_t>(Phase::Wall);
+}  // namespace
+
+ShiftingSun2017::ShiftingSun2017(ShiftingParams params, CubicSpline2D kernel)
+    : params_(params), kernel_(kernel), invWdx_(0) {
+    RBCSPH_CHECK_GT(params_.spacing, 0.0);
+    RBCSPH_CHECK_GE(params_.diffusivity, 0.0);
+    RBCSPH_CHECK_GT(params_.maxShift, 0.0);
+    RBCSPH_CHECK_GT(params_.interval, 0);
+    const Real wdx = kernel_.value(params_.spacing);
+    RBCSPH_CHECK_GT(wdx, 0.0);  // dx inside the support
+    invWdx_ = 1.0 / wdx;
+}
+
+void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripList& list) {
+    RBCSPH_CHECK_EQ(list.size(), ps.size());
+    RBCSPH_CHECK_GE(list.cutoff(), kernel_.support() * (1.0 - 1e-12));
+    const std::size_t n = ps.size();
+    sx_.assign(n, 0.0);
+    sy_.assign(n, 0.0);
+    vol_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) vol_[i] = ps.mass[i] / ps.rho[i];
+    const Real* x = ps.x.data();
+    const Real* y = ps.y.data();
+    const Real* vol = vol_.data();
+    const std::int32_t* phase = ps.phase.data();
+    Real* sx = sx_.data();
+    Real* sy = sy_.data();
+    const Real rc2 = kernel_.support() * kernel_.support();
+    const Real R = params_.antiClumping, invWdx = invWdx_;
+    const Real invH = kernel_.invH, sigma = kernel_.sigma;
+    const Box& box = list.box();
+    // Particles of one block in index order, each pair once: i's share summed locally, j's
+    // added to memory (a block writes only itself and the next one).
+    auto block = [&](std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+            const bool iWall = phase[i] == kWall, wrap = list.nearEdge(i);
+            const Real xi = x[i], yi = y[i], vi = vol[i];
+            Real si = 0, ti = 0;
+            const neighbor::StripList::Batch* bt = list.batches(i);
+            for (std::uint32_t b = 0; b < list.batchCount(i); ++b)
+                for (std::uint32_t lane = 0; lane < 8; ++lane) {
+                    if (!(bt[b].mask() >> lane & 1u)) continue;
+                    const std::uint32_t j = bt[b].index(lane);
+                    if (iWall && phase[j] == kWall) continue;
+                    const Real dx = wrap ? box.wrapDx(xi - x[j]) : xi - x[j];
+                    const Real dy = yi - y[j];
+                    const Real r2 = dx * dx + dy * dy;
+                    if (!(r2 < rc2 && r2 > 0)) continue;
+                    // W and F = (dW/dr)/r of the cubic spline (sph/kernel.hpp) with one branch.
+                    const Real r = std::sqrt(r2), q = r * invH;
+                    Real W, F;
+                    if (q < 1.0) {
+                        W = sigma * (1.0 - q * q * (1.5 - 0.75 * q));
+                        F = sigma * invH * invH * (-3.0 + 2.25 * q);
+                    } else {
+                        const Real t = 2.0 - q;
+                        W = sigma * 0.25 * t * t * t;
+                        F = -sigma * invH * 0.75 * t * t / r;
+                    }
+                    const Real g = shiftPairWeight(W, F, invWdx, R);
+                    si += vol[j] * g * dx;
+                    ti += vol[j] * g * dy;
+                    sx[j] -= vi * g * dx;
+                    sy[j] -= vi * g * dy;
+                }
+            sx[i] += si;
+            sy[i] += ti;
+        }
+    };
+    // Even blocks at the same time, then odd ones: the order of every sum is the list's alone.
+    const auto blocks = static_cast<long long>(list.blockCount());
+    for (long long colour = 0; colour < 2; ++colour) {
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+        for (long long b = colour; b < blocks; b += 2)
+            block(list.blockBegin(static_cast<std::size_t>(b)), list.blockBegin(static_cast<std::size_t>(b) + 1));
+    }
+}
+
+std::size_t ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) const {
+    RBCSPH_CHECK_EQ(sx_.size(), ps.size());
+    const Real dTau = params_.diffusivity * tau;
+    std::size_t capped = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (!params_.shifted[static_cast<std::size_t>(ps.phase[i])]) continue;
+        Real dx = 0, dy = 0;
+        if (shiftFromSum(sx_[i], sy_[i], dTau, params_.maxShift, dx, dy)) ++capped;
+        ps.x[i] = box.wrapXOnce(ps.x[i] + dx);
+        ps.y[i] += dy;
+    }
+    return capped;
+}
+
+}  // namespace rbcsph::sph
