@@ -352,6 +352,7 @@ io::Json cellSummary(const CellCase& c, const BuiltCell& bc, const sim::Simulati
         .set("membrane_max_curvature_per_m", bc.maxCurvature)
         .set("regularisation", c.channel.regularisation)
         .set("shifts_capped", s.shiftsCapped())
+        .set("volume_density_offset_total_kg_per_m3", s.volumeDensityOffsetTotal())
         .set("dt_s", s.dt())
         .set("dt_choice", bc.base.dtChoice)
         .set("membrane_time_step_limit_s", bc.membraneTimeStep)

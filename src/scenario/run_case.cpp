@@ -113,6 +113,7 @@ int runChannel(io::Config& cfg, const RunOptions& opt) {
         .set("sound_speed_m_per_s", b.soundSpeed)
         .set("regularisation", c.regularisation)
         .set("shifts_capped", s.shiftsCapped())
+        .set("volume_density_offset_total_kg_per_m3", s.volumeDensityOffsetTotal())
         .set("dt_s", dt)
         .set("dt_limit", b.limits.limiting())
         .set("dt_limits_s", io::Json().set("cfl", b.limits.cfl).set("viscous", b.limits.viscous).set("force", b.limits.force))

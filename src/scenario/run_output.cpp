@@ -139,7 +139,8 @@ std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const Run
 void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c) {
     s.setClock(c.time, c.step);
     s.restoreNeighbours(checkpointArray(c, "sim.neighbour_x"), checkpointArray(c, "sim.neighbour_y"));
-    s.setShiftsCapped(static_cast<long long>(checkpointArray(c, "sim.shifts_capped").at(0)));
+    const auto& shifting = checkpointArray(c, "sim.shifting");
+    s.setShiftingTotals(static_cast<long long>(shifting.at(0)), shifting.at(1));
 }
 
 io::CsvWriter openRunCsv(const fs::path& file, const std::vector<io::CsvColumn>& columns,
@@ -275,7 +276,7 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
         if (loop.saveState) loop.saveState(c);
         c.extra["sim.neighbour_x"] = s.neighbourBuildX();
         c.extra["sim.neighbour_y"] = s.neighbourBuildY();
-        c.extra["sim.shifts_capped"] = {static_cast<Real>(s.shiftsCapped())};
+        c.extra["sim.shifting"] = {static_cast<Real>(s.shiftsCapped()), s.volumeDensityOffsetTotal()};
         io::writeCheckpoint(opt.out / "checkpoint.bin", c);
     };
 

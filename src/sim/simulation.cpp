@@ -76,7 +76,9 @@ void Simulation::step() {
     // next drift measures the shift with its own displacement since the list's build.
     if (shifting_ && shifting_->due(step_)) {
         ScopedTimer t(timers_, tRegularisation_);
-        shiftsCapped_ += static_cast<long long>(shifting_->shift(ps_, list_, shifting_->params().interval * dt));
+        const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
+        shiftsCapped_ += static_cast<long long>(r.capped);
+        densityOffsetTotal_ += r.densityOffset;
     }
 }
 

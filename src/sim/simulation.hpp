@@ -69,10 +69,15 @@ public:
     const neighbor::StripList& neighbours() const noexcept { return list_; }
     /// Neighbour-list builds so far (the first one in initialise()).
     long long neighbourBuilds() const noexcept { return rebuilds_; }
-    /// Shifts limited by their cap so far (sph::ShiftingParams::maxShift); a count for the
-    /// summary, kept in checkpoints (setShiftsCapped).
+    /// Shifts limited by their cap so far (sph::ShiftingParams::maxShift), and the sum of the
+    /// volume constraint's density offsets (kg/m^3): for the summary, kept in checkpoints
+    /// (setShiftingTotals).
     long long shiftsCapped() const noexcept { return shiftsCapped_; }
-    void setShiftsCapped(long long n) noexcept { shiftsCapped_ = n; }
+    Real volumeDensityOffsetTotal() const noexcept { return densityOffsetTotal_; }
+    void setShiftingTotals(long long capped, Real densityOffset) noexcept {
+        shiftsCapped_ = capped;
+        densityOffsetTotal_ = densityOffset;
+    }
     const Timers& timers() const noexcept { return timers_; }
     Timers& timers() noexcept { return timers_; }
     /// The neighbour ranges are state: the positions they were built from go into checkpoints,
@@ -109,6 +114,7 @@ private:
     Timers timers_;
     std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_, tRegularisation_;
     long long shiftsCapped_ = 0;
+    Real densityOffsetTotal_ = 0;
     Real time_ = 0;
     long long step_ = 0;
     long long rebuilds_ = 0;

@@ -84,18 +84,35 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
     }
 }
 
-std::size_t ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) const {
+Real volumeDensityOffset(const ParticleSet& ps) {
+    Real volume = 0, reference = 0, slope = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.phase[i] == kWall) continue;
+        const Real v = ps.mass[i] / ps.rho[i];
+        volume += v;
+        reference += ps.mass[i] / ps.rho0[i];
+        slope += v / ps.rho[i];
+    }
+    return slope > 0 ? (volume - reference) / slope : 0.0;
+}
+
+ShiftResult ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) const {
     RBCSPH_CHECK_EQ(sx_.size(), ps.size());
     const Real dTau = params_.diffusivity * tau;
-    std::size_t capped = 0;
+    ShiftResult out;
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (!params_.shifted[static_cast<std::size_t>(ps.phase[i])]) continue;
         Real dx = 0, dy = 0;
-        if (shiftFromSum(sx_[i], sy_[i], dTau, params_.maxShift, dx, dy)) ++capped;
+        if (shiftFromSum(sx_[i], sy_[i], dTau, params_.maxShift, dx, dy)) ++out.capped;
         ps.x[i] = box.wrapXOnce(ps.x[i] + dx);
         ps.y[i] += dy;
     }
-    return capped;
+    if (params_.conserveVolume) {
+        out.densityOffset = volumeDensityOffset(ps);
+        for (std::size_t i = 0; i < ps.size(); ++i)
+            if (ps.phase[i] != kWall) ps.rho[i] += out.densityOffset;
+    }
+    return out;
 }
 
 }  // namespace rbcsph::sph

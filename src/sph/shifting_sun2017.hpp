@@ -14,8 +14,17 @@
 /// weight) pushes close pairs apart harder than the plain gradient, which vanishes as r -> 0.
 /// Each |dr_i| is capped at `maxShift` (m) and counted when it is. Membrane particles are not
 /// shifted (they move with the fluid and their springs) and walls are not; both take part in
-/// the sums. Velocities and densities are left as they are: the shift is a small diffusion of
-/// positions (D ~ 1e-9 m^2/s against nu ~ 1e-6 m^2/s for the cases here).
+/// the sums. Velocities are left as they are: the shift is a small diffusion of positions
+/// (D ~ 1e-9 m^2/s against nu ~ 1e-6 m^2/s for the cases here).
+///
+/// The volume constraint (`conserveVolume`): the total volume of a closed box's fluid,
+/// sum_i m_i/rho_i over the non-wall particles, is constant in the continuum; the continuity
+/// density of a shifted fluid drifts from it slowly and uniformly (docs/equations.md section 15).
+/// After each shift every non-wall density gets the same offset
+///     d rho = (sum m/rho - sum m/rho0) / sum m/rho^2
+/// (one Newton step on sum m/(rho + d rho) = sum m/rho0, the total volume at the reference
+/// densities): a uniform pressure offset c^2 d rho, the gauge of the pressure in a closed,
+/// incompressible system. Not for open boundaries.
 ///
 /// The pair term is a pure function (`shiftPairWeight`); the loop visits each pair of a
 /// StripList's half list once (j's share with V_i and the opposite sign), blocks of strips in
@@ -40,7 +49,20 @@ struct ShiftingParams {
     Real maxShift = 0;     ///< cap on |dr| per shift (m)
     /// Which phases are moved (plasma and cytoplasm by default).
     std::array<bool, kPhaseCount> shifted{true, true, false, false};
+    /// Restore sum m/rho of the non-wall particles to sum m/rho0 after each shift.
+    bool conserveVolume = true;
 };
+
+/// What one shift did: shifts limited by the cap, and the uniform density offset of the volume
+/// constraint (kg/m^3; 0 without it).
+struct ShiftResult {
+    std::size_t capped = 0;
+    Real densityOffset = 0;
+};
+
+/// The uniform density offset (kg/m^3) that brings sum m/rho over the non-wall particles back
+/// to sum m/rho0 (one Newton step; exact to second order in the drift). Sums in index order.
+Real volumeDensityOffset(const ParticleSet& ps);
 
 /// Sun et al. 2017's default A in D = A h U: CFL Ma (2h)^2 = 4 h U dt for one step of dt.
 inline constexpr Real kShiftingA = 4.0;
@@ -78,11 +100,11 @@ public:
     /// left 0) over the list's half list. Precondition: the list is valid for the current
     /// positions (cutoff >= 2h).
     void computeSums(const ParticleSet& ps, const neighbor::StripList& list);
-    /// Move the shifted phases by -D tau s (capped), x wrapped into the box; tau in s.
-    /// Returns the number of shifts the cap limited.
-    std::size_t apply(ParticleSet& ps, const Box& box, Real tau) const;
-    /// One call of both (the Simulation's step phase); returns the capped count.
-    std::size_t shift(ParticleSet& ps, const neighbor::StripList& list, Real tau) {
+    /// Move the shifted phases by -D tau s (capped), x wrapped into the box; tau in s. Then,
+    /// with `conserveVolume`, offset every non-wall density by volumeDensityOffset.
+    ShiftResult apply(ParticleSet& ps, const Box& box, Real tau) const;
+    /// One call of both (the Simulation's step phase).
+    ShiftResult shift(ParticleSet& ps, const neighbor::StripList& list, Real tau) {
         computeSums(ps, list);
         return apply(ps, list.box(), tau);
     }

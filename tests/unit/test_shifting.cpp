@@ -4,7 +4,8 @@
 // membrane particles) is a fixed point; a clumped pair is pushed apart, harder with the
 // anti-clumping term; a hole pulls its neighbours in; a jittered lattice relaxes; the
 // volume-weighted sum of the concentration gradients vanishes (pair antisymmetry: the shift
-// has no net drift); membrane and wall particles are never moved; a capped shift is counted.
+// has no net drift); membrane and wall particles are never moved; a capped shift is counted;
+// the volume constraint removes a uniform density drift and nothing else.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -137,10 +138,13 @@ TEST(Shifting, AUniformLatticeWithWallsAndAMembraneLineIsAFixedPoint) {
         // ~20 terms of size ~0.3/h each: round-off is ~1e-15 of the scale.
         ASSERT_LT(std::hypot(sh.sumX()[i], sh.sumY()[i]), 1e-12 * kSumScale) << "particle " << i;
     }
-    EXPECT_EQ(sh.apply(s.ps, s.box, 1.0), 0u);
+    const sph::ShiftResult r = sh.apply(s.ps, s.box, 1.0);
+    EXPECT_EQ(r.capped, 0u);
+    EXPECT_EQ(r.densityOffset, 0.0);  // rho = rho0: the volume is the reference volume
     for (std::size_t i = 0; i < s.ps.size(); ++i) {
         ASSERT_NEAR(s.ps.x[i], before.x[i], 1e-12 * kDx);
         ASSERT_NEAR(s.ps.y[i], before.y[i], 1e-12 * kDx);
+        ASSERT_EQ(s.ps.rho[i], before.rho[i]);
     }
 }
 
@@ -304,7 +308,7 @@ TEST(Shifting, MembraneAndWallParticlesAreNeverMovedAndCappedShiftsAreCounted) {
     auto p = s.params(10 * kH * kH);
     p.maxShift = 0.01 * kDx;
     sph::ShiftingSun2017 sh(p, s.kernel);
-    const std::size_t capped = sh.shift(s.ps, s.list, 1.0);
+    const std::size_t capped = sh.shift(s.ps, s.list, 1.0).capped;
     std::size_t fluid = 0;
     for (std::size_t i = 0; i < s.ps.size(); ++i) {
         const Real moved = std::hypot(s.box.wrapDx(s.ps.x[i] - before.x[i]), s.ps.y[i] - before.y[i]);
@@ -328,4 +332,43 @@ TEST(Shifting, ItIsDueEveryIntervalSteps) {
     EXPECT_TRUE(sh.due(10));
     EXPECT_TRUE(sh.due(20));
     EXPECT_FALSE(sh.due(21));
+}
+
+TEST(Shifting, TheVolumeConstraintRemovesAUniformDriftAndKeepsTheDifferences) {
+    // Every non-wall density 0.5 % above its rho0, plus a known pattern: after one offset the
+    // total volume sum m/rho equals sum m/rho0 to second order in the drift (one Newton step:
+    // (5e-3)^2 relative), every non-wall density moved by the same amount, the walls not at all.
+    State s(14, 12, 5, 6);
+    std::mt19937 gen(13);
+    std::uniform_real_distribution<Real> pattern(-0.002, 0.002);
+    for (std::size_t i = 0; i < s.ps.size(); ++i) {
+        if (s.ps.phaseOf(i) == Phase::Wall) continue;
+        s.ps.rho[i] = s.ps.rho0[i] * (1.005 + pattern(gen));
+    }
+    const ParticleSet before = s.ps;
+    const Real offset = sph::volumeDensityOffset(s.ps);
+    Real v0 = 0, ref = 0;
+    for (std::size_t i = 0; i < s.ps.size(); ++i)
+        if (s.ps.phaseOf(i) != Phase::Wall) { v0 += s.ps.mass[i] / s.ps.rho[i]; ref += s.ps.mass[i] / s.ps.rho0[i]; }
+    ASSERT_LT(v0, ref);  // compressed: the offset lowers the densities
+    EXPECT_LT(offset, 0.0);
+    s.listUp();
+    sph::ShiftingSun2017 sh(s.params(0.0), s.kernel);  // D = 0: the constraint alone
+    const sph::ShiftResult r = sh.shift(s.ps, s.list, 1.0);
+    EXPECT_EQ(r.densityOffset, offset);
+    Real v1 = 0;
+    for (std::size_t i = 0; i < s.ps.size(); ++i) {
+        const std::size_t k = static_cast<std::size_t>(s.ps.id[i]);  // listUp reordered: compare by id
+        Real was = 0;
+        for (std::size_t j = 0; j < before.size(); ++j)
+            if (static_cast<std::size_t>(before.id[j]) == k) was = before.rho[j];
+        if (s.ps.phaseOf(i) == Phase::Wall) {
+            EXPECT_EQ(s.ps.rho[i], was);
+            continue;
+        }
+        EXPECT_NEAR(s.ps.rho[i] - was, offset, 1e-12 * s.ps.rho0[i]);
+        v1 += s.ps.mass[i] / s.ps.rho[i];
+    }
+    EXPECT_NEAR(v1 / ref, 1.0, 3 * 0.005 * 0.005);
+    EXPECT_LT(std::fabs(v1 / ref - 1), 0.1 * std::fabs(v0 / ref - 1));
 }
