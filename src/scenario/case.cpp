@@ -10,7 +10,8 @@ CaseSpec parseCase(io::Config& cfg) {
     c.description = cfg.string("case.description", "");
     if (c.kind == "cell") {
         CellsSpec cells;
-        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readCellKeys(cfg, ch, cells); });
+        // A cell case shifts its fluid by default (issue 17; "none" is the paper's plain scheme).
+        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readCellKeys(cfg, ch, cells); }, "shifting");
         checkCellKeys(cfg, c.channel, cells);
         c.cells = std::move(cells);
     } else {

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/polygon.hpp"
+#include "integrate/timestep.hpp"
 #include "membrane/relax.hpp"
 #include "membrane/ring_energy.hpp"
 #include "membrane/ring_shape.hpp"
@@ -15,6 +16,14 @@
 namespace rbcsph::scenario {
 
 namespace fs = std::filesystem;
+
+namespace {
+/// The density variation the membrane's pressure jump may cause (the sound speed's membrane
+/// term, docs/equations.md section 9): half of Morris' 1 %, because the jump is the largest
+/// pressure of the field, not its scale, and the thresholds of issue 17 hold the 99th
+/// percentile of the deviation to 1 % (measured: at 1 % the cytoplasm's reached 0.95 %).
+constexpr Real kMembraneDensityVariation = 0.005;
+}  // namespace
 
 void readCellKeys(io::Config& cfg, const ChannelCase& ch, CellsSpec& c) {
     using io::Bounds;
@@ -60,7 +69,20 @@ void checkCellKeys(const io::Config& cfg, const ChannelCase& ch, CellsSpec& c) {
         cfg.fail("output.cell_interval", "must divide output.interval a whole number of times");
 }
 
-std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, Real soundSpeed,
+Real maxRingCurvature(const std::vector<Vec2>& ring) {
+    const std::size_t n = ring.size();
+    Real best = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 p = ring[(i + n - 1) % n], q = ring[i], r = ring[(i + 1) % n];
+        const Real ax = q.x - p.x, ay = q.y - p.y, bx = r.x - q.x, by = r.y - q.y;
+        const Real la = std::hypot(ax, ay), lb = std::hypot(bx, by);
+        const Real turn = std::fabs(std::atan2(ax * by - ay * bx, ax * bx + ay * by));
+        best = std::max(best, turn / (0.5 * (la + lb)));
+    }
+    return best;
+}
+
+std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, CellSoundSpeed& sound,
                                  ParticleSet& particles, sim::SimulationParams& p, std::size_t& removed) {
     const Real dx = ch.spacing;
     const Box& box = p.box;
@@ -89,6 +111,11 @@ std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, Real
         part.membraneArea = membrane::signedArea(ring);
         const Real mMembrane = cs.membraneDensity * dx * dx;
         part.membraneTimeStep = 0.5 / std::sqrt(coupling::membraneStiffnessMax(cs.params, ring.size()) / mMembrane);
+        Real far = 0;
+        for (const auto& r : ring)
+            for (const auto& q : ring) far = std::max(far, std::hypot(r.x - q.x, r.y - q.y));
+        part.halfLength = 0.5 * far;
+        part.maxCurvature = maxRingCurvature(ring);
         for (const auto& r : ring) {
             ParticleInit pi;
             pi.r = {box.wrapX(r.x), r.y};
@@ -148,6 +175,29 @@ std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, Real
         const Phase which = name == "plasma" ? Phase::Plasma : name == "cytoplasm" ? Phase::Cytoplasm : Phase::Membrane;
         p.bodyForce[static_cast<std::size_t>(which)] = g;
     }
+
+    // Sound speed "auto": Morris 1997 from the flow (buildChannel), or more where a membrane's
+    // pressure jump needs it (docs/equations.md section 9): the cell-free flow's wall shear
+    // stress tau (Couette mu dU/W, Poiseuille rho F W/2) over half the cell, a, is the
+    // membrane's tension, T = tau a, and T kappa_max its Laplace jump; the largest over the cells.
+    {
+        sound.flow = sound.value;
+        sound.flowStress = std::max(ch.viscosity * std::fabs(ch.topVelocity - ch.bottomVelocity) / ch.width,
+                                    ch.density * std::fabs(ch.bodyForce) * ch.width / 2);
+        Real rhoMin = ch.density;
+        sound.pressureJump = 0;
+        for (std::size_t k = 0; k < parts.size(); ++k) {
+            sound.pressureJump = std::max(sound.pressureJump, integrate::membranePressureJump(sound.flowStress, parts[k].halfLength,
+                                                                                               parts[k].maxCurvature));
+            rhoMin = std::min({rhoMin, c.cells[k].cytoplasmDensity, c.cells[k].membraneDensity});
+        }
+        sound.membrane = integrate::soundSpeedForPressure(sound.pressureJump, rhoMin, kMembraneDensityVariation);
+        if (sound.automatic) {
+            sound.value = std::max(sound.flow, sound.membrane);
+            p.fluid.eos.c = sound.value;
+        }
+    }
+    const Real soundSpeed = sound.value;
 
     // Repulsion (Monaghan 1994, the paper's Lennard-Jones barrier): fluid <-> membrane on both
     // sides, plasma <-> cytoplasm, and everything <-> walls at the walls' strength. The law is

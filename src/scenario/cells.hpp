@@ -65,15 +65,34 @@ struct CellPart {
     Real filledArea = 0;         ///< cytoplasm particles x dx^2 (m^2)
     Real membraneArea = 0;       ///< enclosed area of the ring at t = 0 (m^2)
     Real membraneTimeStep = 0;   ///< stability limit of the membrane springs (s)
+    Real halfLength = 0;         ///< a: half the rest shape's largest chord (m)
+    Real maxCurvature = 0;       ///< kappa: the rest shape's largest curvature (1/m)
 };
+
+/// The sound speed of a scene with cells (fluid.sound_speed = "auto"; docs/equations.md
+/// section 9): Morris 1997 from the flow, or more where the membranes' pressure jump needs it.
+struct CellSoundSpeed {
+    Real value = 0;            ///< the speed the scene runs with (m/s)
+    bool automatic = false;    ///< fluid.sound_speed = "auto" (else given, kept)
+    Real flow = 0;             ///< Morris 1997 from the flow alone (m/s)
+    Real membrane = 0;         ///< sqrt(dp / (rho0_min delta)) (m/s)
+    Real flowStress = 0;       ///< tau: the cell-free flow's wall shear stress (Pa)
+    Real pressureJump = 0;     ///< dp = tau a kappa, the largest over the cells (Pa)
+};
+
+/// The largest curvature of a closed ring (1/m): turning angle over the mean of the two
+/// spring lengths at each point.
+Real maxRingCurvature(const std::vector<Vec2>& ring);
 
 /// Rest shapes (relaxed now or loaded), rotated and placed; the lattice sites of `fluid` inside
 /// each ring become its cytoplasm, those within the clearance of a membrane are removed; the
 /// membranes come first (ids 0.., cell by cell), then the remaining sites in their order (paper
 /// Figure 4). Sets the cells' materials, the drive and the repulsion wiring (its "auto"
-/// strength is soundSpeed^2) on `params`, and each cell's membrane time-step limit. Returns the
-/// cells; `removed` counts the cleared sites.
-std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, Real soundSpeed,
+/// strength is the sound speed squared) on `params`, and each cell's membrane time-step limit.
+/// `sound` comes in with the flow's speed (value, automatic) and leaves with the cells' terms;
+/// an automatic speed is raised to cover the membranes' pressure jump (params.fluid.eos.c too).
+/// Returns the cells; `removed` counts the cleared sites.
+std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, CellSoundSpeed& sound,
                                  ParticleSet& particles, sim::SimulationParams& params, std::size_t& removed);
 
 /// The membrane force terms of the cells (one per cell), for a Simulation.

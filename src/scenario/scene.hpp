@@ -26,6 +26,7 @@ struct Scene {
     int across = 0, along = 0, wallLayers = 0;  ///< the lattice: sites across, along; wall layers per side
     Real soundSpeed = 0;
     bool soundSpeedAuto = false;
+    CellSoundSpeed cellSound;   ///< with cells: the sound speed's flow and membrane terms
     integrate::TimeStepLimits limits;  ///< the fluid's limits (the membranes': CellPart)
     std::string dtChoice;         ///< how dt was chosen
     std::size_t removed = 0;      ///< lattice sites cleared around membranes

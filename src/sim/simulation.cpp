@@ -37,6 +37,8 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
     tTerms_ = timers_.slot("membrane+coupling");
     tIntegrate_ = timers_.slot("integration");
     tGuards_ = timers_.slot("guards");
+    tRegularisation_ = timers_.slot("regularisation");
+    if (params_.shifting) shifting_.emplace(*params_.shifting, fluid_.kernel());
 }
 
 void Simulation::setSimdTarget(simd::Target t) {
@@ -172,8 +174,18 @@ void Simulation::step() {
     clock.lap(tIntegrate_);
     if (failed) std::rethrow_exception(failed);
     cachesCurrent_ = true;
-    ScopedTimer t(timers_, tGuards_);
-    if (bad != 0) checkGuards();  // NaN != 0 too
+    {
+        ScopedTimer t(timers_, tGuards_);
+        if (bad != 0) checkGuards();  // NaN != 0 too
+    }
+    // Regularisation: the fluid particles shifted on the list the forces used (valid here); the
+    // next drift measures the shift with its own displacement since the list's build.
+    if (shifting_ && shifting_->due(step_)) {
+        ScopedTimer t(timers_, tRegularisation_);
+        const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
+        shiftsCapped_ += static_cast<long long>(r.capped);
+        densityOffsetTotal_ += r.densityOffset;
+    }
 }
 
 integrate::StateScreen Simulation::guardScreen() const {

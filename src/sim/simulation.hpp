@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "neighbor/strip_list.hpp"
 #include "simd/target.hpp"
 #include "sph/fluid_forces.hpp"
+#include "sph/shifting_sun2017.hpp"
 
 namespace rbcsph::sim {
 
@@ -42,6 +44,9 @@ struct SimulationParams {
     /// The SIMD target of the vector kernels (one of simd::availableTargets(); 0: the
     /// process-wide choice, simd::chosenTarget(): the best one, or RBCSPH_SIMD's).
     simd::Target simdTarget = 0;
+    /// Particle shifting (Sun et al. 2017; sph/shifting_sun2017.hpp), every shifting.interval
+    /// steps; none: the paper's plain scheme.
+    std::optional<sph::ShiftingParams> shifting;
 };
 
 class Simulation {
@@ -71,6 +76,15 @@ public:
     const neighbor::StripList& neighbours() const noexcept { return list_; }
     /// Neighbour-list builds so far (the first one in initialise()).
     long long neighbourBuilds() const noexcept { return rebuilds_; }
+    /// Shifts limited by their cap so far (sph::ShiftingParams::maxShift), and the sum of the
+    /// volume constraint's density offsets (kg/m^3): for the summary, kept in checkpoints
+    /// (setShiftingTotals).
+    long long shiftsCapped() const noexcept { return shiftsCapped_; }
+    Real volumeDensityOffsetTotal() const noexcept { return densityOffsetTotal_; }
+    void setShiftingTotals(long long capped, Real densityOffset) noexcept {
+        shiftsCapped_ = capped;
+        densityOffsetTotal_ = densityOffset;
+    }
     const Timers& timers() const noexcept { return timers_; }
     Timers& timers() noexcept { return timers_; }
     /// The neighbour ranges are state: the positions they were built from go into checkpoints,
@@ -103,10 +117,13 @@ private:
     mutable long long cellsStep_ = -1;
     sph::FluidForces fluid_;
     boundary::WallsAdami2012 walls_;  ///< caches per list build, rebuilt from the list alone
+    std::optional<sph::ShiftingSun2017> shifting_;  ///< scratch sums only: no state
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
     Timers timers_;
-    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_;
+    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_, tRegularisation_;
+    long long shiftsCapped_ = 0;
+    Real densityOffsetTotal_ = 0;
     Real time_ = 0;
     long long step_ = 0;
     long long rebuilds_ = 0;

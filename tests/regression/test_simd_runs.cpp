@@ -74,13 +74,16 @@ TEST(SimdRuns, EveryTargetStepsTheShearCaseAsTheBestTargetDoesToRoundOff) {
         const auto got = shearState(targets[k], 1, kSteps);
         // The targets differ in the rounding of fused multiply-adds, 1/sqrt by estimate and
         // Newton steps or by division, and the order of the lanes' sums: a few ulp per pair
-        // term. Over 900 steps that stays round-off: measured (AVX3 against AVX2, SSE4 and the
-        // scalar fallback) at most 4.1e-16 of the scale in x, y, v and rho, and 2.1e-13 of the
-        // pressure range (the pressure is c^2 times a small density difference, so it shows
-        // rho's last bits some 500-fold). The bounds leave a factor 25-50 for other compilers;
-        // a lost or doubled pair, or a wrong term, moves p by > 1e-4 of its range at once.
+        // term. Over 900 steps that stays round-off. Measured with the case's defaults (particle
+        // shifting, the membrane's sound speed 0.674 m/s), AVX3 against AVX2, SSE4 and the
+        // scalar fallback: at most 1.1e-16 of the scale in x and y, 8.3e-16 in rho, 1.5e-14 in
+        // v (c^2 = 16x the plain scheme's, whose velocities agreed to 4.1e-16: the pressure force
+        // carries rho's last bits), and 6.1e-13 of the pressure range (c^2 times a small
+        // density difference). The bounds leave a factor 10-15; a lost or doubled pair, or a
+        // wrong term, moves p by > 1e-4 of its range at once.
+        constexpr Real kBound[6] = {1e-14, 1e-14, 2e-13, 2e-13, 1e-14, 1e-11};
         for (std::size_t f = 0; f < 6; ++f)
-            EXPECT_LT(relativeDifference(best, got, f), f == 5 ? 1e-11 : 1e-14)
+            EXPECT_LT(relativeDifference(best, got, f), kBound[f])
                 << kFields[f] << ", " << simd::targetName(targets[k]) << " against " << simd::targetName(targets.front());
     }
 }
