@@ -10,5 +10,6 @@ rbcsph_module(coupling DEPS rbcsph_core rbcsph_membrane)
 rbcsph_module(integrate DEPS rbcsph_core)
 rbcsph_module(sim DEPS rbcsph_core rbcsph_neighbor rbcsph_sph rbcsph_boundary rbcsph_coupling
   rbcsph_integrate)
-rbcsph_module(analysis DEPS rbcsph_core rbcsph_membrane)
+rbcsph_module(geometry DEPS rbcsph_core)
+rbcsph_module(analysis DEPS rbcsph_core rbcsph_membrane rbcsph_geometry)
 rbcsph_module(scenario DEPS rbcsph_sim rbcsph_io rbcsph_analysis rbcsph_membrane)

@@ -64,8 +64,10 @@ CellMetrics CellTracker::measure(const ParticleSet& ps, const Box& box, const st
     m.taggedMaterialAngle = std::atan2(dot(d0, f) / a2, dot(d0, e) / a1);
     m.taggedPolarAngle = std::atan2(d0.y, d0.x);
 
-    // Parachute measures along the flow direction +x, on the axis y = axisY_.
-    const auto xs = crossingsAt(ring_, axisY_);
+    // Parachute measures along the flow direction +x, on the axis.
+    const Real axisY = axisAt_ ? axisAt_(m.centroid) : axisY_;
+    lastAxis_ = axisY;
+    const auto xs = crossingsAt(ring_, axisY);
     Real xmin = std::numeric_limits<Real>::infinity(), xmax = -xmin;
     for (const auto& p : ring_) { xmin = std::min(xmin, p.x); xmax = std::max(xmax, p.x); }
     if (!xs.empty()) {
@@ -73,7 +75,7 @@ CellMetrics CellTracker::measure(const ParticleSet& ps, const Box& box, const st
         m.frontDepth = xmax - *std::max_element(xs.begin(), xs.end());
     }
     Real sym = 0;
-    for (const auto& p : ring_) sym += distanceToPolygon(ring, {p.x, 2 * axisY_ - p.y});
+    for (const auto& p : ring_) sym += distanceToPolygon(ring, {p.x, 2 * axisY - p.y});
     m.symmetryError = sym / static_cast<Real>(n_) / m.length;
 
     // Fluid on the wrong side, rotation rates of cytoplasm and membrane about the centroid.

@@ -8,6 +8,7 @@
 /// u runs along the major axis, s along the minor one. The tracker keeps the major-axis sign
 /// continuous in time so that angles can be unwrapped.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/box.hpp"
@@ -39,6 +40,11 @@ public:
     /// The cell's membrane: ids [firstId, firstId + n); axisY: the channel axis for the
     /// parachute and symmetry measures (m).
     CellTracker(std::int64_t firstId, std::size_t n, Real axisY) : firstId_(firstId), n_(n), axisY_(axisY) {}
+    /// The axis of a vessel whose walls are not a flat channel: axisAt(centroid) is the y of the
+    /// axis at the cell (e.g. the middle of the fluid across the vertical line through it).
+    void setAxis(std::function<Real(Vec2)> axisAt) { axisAt_ = std::move(axisAt); }
+    /// The axis y of the last measurement (m).
+    Real lastAxisY() const noexcept { return lastAxis_; }
 
     CellMetrics measure(const ParticleSet& ps, const Box& box, const std::vector<std::uint32_t>& indexOfId);
     /// Major-axis direction of the last measurement (for checkpoints) and its restore.
@@ -51,6 +57,8 @@ private:
     std::int64_t firstId_;
     std::size_t n_;
     Real axisY_;
+    std::function<Real(Vec2)> axisAt_;
+    Real lastAxis_ = 0;
     std::vector<Vec2> ring_;
     Vec2 axisDir_{0, 0};  ///< previous major-axis direction (unit), for sign continuity
 };

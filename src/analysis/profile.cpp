@@ -19,7 +19,7 @@ Real channelPeakSpeed(Real F, Real vb, Real vt, Real nu, Real L) {
     return peak;
 }
 
-Profile binVelocityX(const ParticleSet& ps, Phase phase, Real y0, Real y1, int bins) {
+Profile binVelocityX(const ParticleSet& ps, Phase phase, Real y0, Real y1, int bins, BinAt at) {
     RBCSPH_CHECK_GT(bins, 0);
     RBCSPH_CHECK_GT(y1, y0);
     Profile p;
@@ -28,15 +28,20 @@ Profile binVelocityX(const ParticleSet& ps, Phase phase, Real y0, Real y1, int b
     p.count.assign(static_cast<std::size_t>(bins), 0);
     const Real w = (y1 - y0) / bins;
     for (int b = 0; b < bins; ++b) p.y[static_cast<std::size_t>(b)] = y0 + (b + 0.5) * w;
+    std::vector<Real> ysum(static_cast<std::size_t>(bins), 0.0);
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.phaseOf(i) != phase) continue;
         const int b = static_cast<int>(std::floor((ps.y[i] - y0) / w));
         if (b < 0 || b >= bins) continue;
         p.vx[static_cast<std::size_t>(b)] += ps.vx[i];
+        ysum[static_cast<std::size_t>(b)] += ps.y[i];
         ++p.count[static_cast<std::size_t>(b)];
     }
     for (std::size_t b = 0; b < p.vx.size(); ++b)
-        if (p.count[b] > 0) p.vx[b] /= p.count[b];
+        if (p.count[b] > 0) {
+            p.vx[b] /= p.count[b];
+            if (at == BinAt::Mean) p.y[b] = ysum[b] / p.count[b];
+        }
     return p;
 }
 

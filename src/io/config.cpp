@@ -145,6 +145,24 @@ bool isBareKey(std::string_view k) {
     });
 }
 
+/// A key segment "name" or "name[i]" (the i-th table of an array of tables): name, and i or -1.
+/// Returns false if the segment is neither.
+bool splitSegment(std::string_view seg, std::string& name, long long& index) {
+    index = -1;
+    const std::size_t open = seg.find('[');
+    if (open == std::string_view::npos) {
+        name = std::string(seg);
+        return isBareKey(seg);
+    }
+    if (seg.size() < open + 3 || seg.back() != ']') return false;
+    const std::string_view digits = seg.substr(open + 1, seg.size() - open - 2);
+    if (digits.empty() || digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return false;
+    name = std::string(seg.substr(0, open));
+    index = std::stoll(std::string(digits));
+    return isBareKey(name);
+}
+
 /// Collect every leaf key "a.b.c" of a table, and every empty table (a section with no keys is
 /// a leaf too, so that a misspelt empty section is not ignored). A segment that is not a bare
 /// key is written quoted, so it can never equal a key that a getter used.
@@ -153,8 +171,17 @@ void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<
         const std::string seg = isBareKey(k.str()) ? std::string(k.str()) : '"' + std::string(k.str()) + '"';
         std::string key = prefix.empty() ? seg : prefix + "." + seg;
         const auto* sub = v.as_table();
+        const auto* arr = v.as_array();
         if (sub && !sub->empty())
             collectLeaves(*sub, key, out);
+        else if (arr && !arr->empty() && arr->is_array_of_tables())
+            // [[key]] sections: their keys are "key[i].name".
+            for (std::size_t i = 0; i < arr->size(); ++i) {
+                const std::string item = key + "[" + std::to_string(i) + "]";
+                const auto* item_t = arr->get(i)->as_table();
+                if (item_t->empty()) out.push_back(item);
+                else collectLeaves(*item_t, item, out);
+            }
         else
             out.push_back(key);
     }
@@ -252,6 +279,7 @@ bool Bounds::contains(Real v) const {
 
 struct Config::Impl {
     std::string source;
+    std::filesystem::path baseDir;  ///< where relative file names in the case point from
     toml::table input;
     toml::table resolved;
     std::set<std::string> used;
@@ -268,15 +296,27 @@ struct Config::Impl {
     template <class T>
     void record(std::string_view key, T value) {
         used.insert(std::string(key));
-        // Insert into nested tables of `resolved`.
+        // Insert into nested tables of `resolved` ("name[i]" segments: the i-th of an array of
+        // tables).
         toml::table* t = &resolved;
         std::string k(key);
         std::size_t pos;
         while ((pos = k.find('.')) != std::string::npos) {
-            const std::string head = k.substr(0, pos);
+            std::string head;
+            long long index = -1;
+            splitSegment(k.substr(0, pos), head, index);
             auto it = t->find(head);
-            if (it == t->end() || !it->second.is_table()) t->insert_or_assign(head, toml::table{});
-            t = (*t)[head].as_table();
+            if (index < 0) {
+                if (it == t->end() || !it->second.is_table()) t->insert_or_assign(head, toml::table{});
+                t = (*t)[head].as_table();
+            } else {
+                if (it == t->end() || !it->second.is_array()) t->insert_or_assign(head, toml::array{});
+                auto* arr = (*t)[head].as_array();
+                while (arr->size() <= static_cast<std::size_t>(index)) arr->push_back(toml::table{});
+                if (!arr->get(static_cast<std::size_t>(index))->is_table())
+                    arr->replace(arr->begin() + index, toml::table{});
+                t = arr->get(static_cast<std::size_t>(index))->as_table();
+            }
             k = k.substr(pos + 1);
         }
         t->insert_or_assign(k, value);
@@ -316,7 +356,9 @@ Config Config::fromFile(const std::filesystem::path& file) {
     const std::string text = ss.str();
     if (text.find('\0') != std::string::npos)
         throw UserError(oneLine(file.string()) + ": invalid TOML: file contains a NUL byte");
-    return fromString(text, file.string());
+    Config c = fromString(text, file.string());
+    c.impl_->baseDir = std::filesystem::absolute(file, ec).parent_path();
+    return c;
 }
 
 void Config::applyOverride(std::string_view assignment) {
@@ -328,11 +370,14 @@ void Config::applyOverride(std::string_view assignment) {
     key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }),
               key.end());
     if (key.find('.') == std::string::npos) throw UserError(shown + ": expected section.key=value");
-    // Every segment must be a bare key: "a..b", ".a" or "a." address nothing a getter reads.
+    // Every segment must be a bare key, or name[i] before the last: "a..b", ".a" or "a."
+    // address nothing a getter reads.
     for (std::size_t start = 0;;) {
         const std::size_t dot = key.find('.', start);
         const std::string seg = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (!isBareKey(seg))
+        std::string name;
+        long long index = -1;
+        if (!splitSegment(seg, name, index) || (dot == std::string::npos && index >= 0))
             throw UserError(shown + ": expected section.key=value with keys of letters, digits, _ and -");
         if (dot == std::string::npos) break;
         start = dot + 1;
@@ -353,12 +398,22 @@ void Config::applyOverride(std::string_view assignment) {
     std::string k = key;
     std::size_t pos;
     while ((pos = k.find('.')) != std::string::npos) {
-        const std::string head = k.substr(0, pos);
+        std::string head;
+        long long index = -1;
+        splitSegment(k.substr(0, pos), head, index);
         auto it = t->find(head);
-        if (it == t->end()) t->insert_or_assign(head, toml::table{});
-        else if (!it->second.is_table())
-            throw UserError(shown + ": " + head + " is not a table");
-        t = (*t)[head].as_table();
+        if (index >= 0) {
+            // An existing [[head]] table: overrides change a case, they do not add walls.
+            const toml::array* arr = it == t->end() ? nullptr : it->second.as_array();
+            if (!arr || static_cast<std::size_t>(index) >= arr->size() || !arr->get(static_cast<std::size_t>(index))->is_table())
+                throw UserError(shown + ": " + k.substr(0, pos) + " is not one of the case's [[" + head + "]] tables");
+            t = (*t)[head].as_array()->get(static_cast<std::size_t>(index))->as_table();
+        } else {
+            if (it == t->end()) t->insert_or_assign(head, toml::table{});
+            else if (!it->second.is_table())
+                throw UserError(shown + ": " + head + " is not a table");
+            t = (*t)[head].as_table();
+        }
         k = k.substr(pos + 1);
     }
     t->insert_or_assign(k, *parsed["v"].node());
@@ -469,6 +524,51 @@ std::vector<std::string> Config::stringList(std::string_view key, std::vector<st
     for (const auto& s : v) out.push_back(s);
     impl_->record(key, out);
     return v;
+}
+
+Vec2 Config::requiredVec2(std::string_view key, Bounds bounds) {
+    const toml::node* n = impl_->find(key);
+    const std::string want = "an array of two numbers [x, y], each " + bounds.describe();
+    if (!n) impl_->fail(key, "", "missing; expected " + want);
+    const auto* arr = n->as_array();
+    if (!arr || arr->size() != 2 || !(*arr)[0].is_number() || !(*arr)[1].is_number())
+        impl_->fail(key, nodeText(*n), "expected " + want);
+    auto num = [](const toml::node& e) {
+        return e.is_integer() ? static_cast<Real>(*e.value<std::int64_t>()) : *e.value<double>();
+    };
+    const Vec2 v{num((*arr)[0]), num((*arr)[1])};
+    if (!bounds.contains(v.x) || !bounds.contains(v.y)) impl_->fail(key, nodeText(*n), "expected " + want);
+    toml::array out;
+    out.push_back(v.x);
+    out.push_back(v.y);
+    impl_->record(key, out);
+    return v;
+}
+
+std::filesystem::path Config::requiredPath(std::string_view key) {
+    const toml::node* n = impl_->find(key);
+    if (!n) impl_->fail(key, "", "missing; expected a file name (a string)");
+    if (!n->is_string() || n->value<std::string>()->empty())
+        impl_->fail(key, nodeText(*n), "expected a file name (a non-empty string), got " + nodeType(*n));
+    std::filesystem::path p(*n->value<std::string>());
+    std::error_code ec;
+    if (p.is_relative()) p = impl_->baseDir.empty() ? std::filesystem::absolute(p, ec) : impl_->baseDir / p;
+    p = p.lexically_normal();
+    impl_->record(key, p.string());
+    return p;
+}
+
+std::size_t Config::tableCount(std::string_view key) {
+    const toml::node* n = impl_->find(key);
+    if (!n) return 0;
+    const auto* arr = n->as_array();
+    if (arr && arr->empty()) {
+        impl_->used.insert(std::string(key));
+        return 0;
+    }
+    if (!arr || !arr->is_array_of_tables())
+        impl_->fail(key, nodeText(*n), "expected [[" + std::string(key) + "]] tables, got " + nodeType(*n));
+    return arr->size();
 }
 
 void Config::finish() const {

@@ -44,7 +44,8 @@ public:
     ~Config();
 
     /// Apply one command-line override "section.key=value"; value is parsed as a TOML value
-    /// (numbers, true/false, "strings" or bare words taken as strings).
+    /// (numbers, true/false, "strings" or bare words taken as strings). A segment "name[i]"
+    /// addresses the i-th table of an existing array of tables (e.g. wall[0].severity=0.3).
     void applyOverride(std::string_view assignment);
 
     /// Dotted key, e.g. "fluid.spacing". Missing key -> default; wrong type or out of bounds ->
@@ -62,6 +63,15 @@ public:
     /// A list of strings (each checked against `allowed` when not empty).
     std::vector<std::string> stringList(std::string_view key, std::vector<std::string> def,
                                         const std::vector<std::string>& allowed = {});
+    /// A point [x, y]: an array of exactly two numbers, each within `bounds`. Required.
+    Vec2 requiredVec2(std::string_view key, Bounds bounds = {});
+    /// A file name (a string), required. A relative name is taken relative to the folder of the
+    /// case file (fromFile; the working directory for fromString); the resolved configuration
+    /// records the absolute path, so that a resumed run finds the same file.
+    std::filesystem::path requiredPath(std::string_view key);
+    /// How many tables the array of tables `key` holds ([[key]] sections; 0 when absent). Their
+    /// keys are read as "key[i].name" by the getters above. UserError if `key` is something else.
+    std::size_t tableCount(std::string_view key);
     /// True if the key is present in the file or overrides (does not mark it as used).
     bool has(std::string_view key) const;
 

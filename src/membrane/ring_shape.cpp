@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/point_file.hpp"
 #include "core/polygon.hpp"
 #include "membrane/ring_energy.hpp"
 
@@ -108,9 +109,12 @@ Real thicknessAt(std::span<const Vec2> p, Real u) {
 }  // namespace
 
 std::vector<Vec2> alignShape(std::span<const Vec2> ring, bool majorAxisVertical, Vec2 centre) {
+    return alignShape(ring, majorAxisVertical ? std::numbers::pi / 2 : Real(0), centre);
+}
+
+std::vector<Vec2> alignShape(std::span<const Vec2> ring, Real majorAxisAngle, Vec2 centre) {
     const ShapeMetrics m = measureShape(ring);
-    const Real target = majorAxisVertical ? std::numbers::pi / 2 : Real(0);
-    const Real rot = target - m.majorAxisAngle;
+    const Real rot = majorAxisAngle - m.majorAxisAngle;
     const Real c = std::cos(rot);
     const Real s = std::sin(rot);
     std::vector<Vec2> out(ring.size());
@@ -154,23 +158,7 @@ ShapeMetrics measureShape(std::span<const Vec2> ring) {
 }
 
 std::vector<Vec2> loadShape(const std::filesystem::path& file) {
-    std::ifstream in(file);
-    if (!in) throw UserError(file.string() + ": cannot open shape file");
-    std::string line;
-    std::vector<Vec2> ring;
-    int lineNo = 0;
-    while (std::getline(in, line)) {
-        ++lineNo;
-        if (lineNo == 1 || line.empty()) continue;  // header "x [m],y [m]"
-        std::replace(line.begin(), line.end(), ',', ' ');
-        std::istringstream ls(line);
-        Vec2 r;
-        std::string rest;
-        if (!(ls >> r.x >> r.y) || (ls >> rest) || !std::isfinite(r.x) || !std::isfinite(r.y))
-            throw UserError(file.string() + ":" + std::to_string(lineNo) +
-                            ": expected two finite numbers 'x,y' (m)");
-        ring.push_back(r);
-    }
+    std::vector<Vec2> ring = readPointFile(file, HeaderLine::Always, "shape file");
     if (ring.size() < 3)
         throw UserError(file.string() + ": a ring needs at least 3 points, found " +
                         std::to_string(ring.size()));
@@ -197,23 +185,8 @@ std::vector<Vec2> loadShape(const std::filesystem::path& file) {
 
 namespace rbcsph::membrane {
 
-namespace {
-/// Proper or touching intersection of segments ab and cd.
-bool segmentsCross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) noexcept {
-    const Real d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
-    const Real d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
-}
-}  // namespace
-
 std::optional<std::pair<std::size_t, std::size_t>> firstSelfIntersection(std::span<const Vec2> ring) {
-    const std::size_t n = ring.size();
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = i + 2; j < n; ++j) {
-            if (i == 0 && j == n - 1) continue;  // adjacent through the closing spring
-            if (segmentsCross(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n])) return std::pair{i, j};
-        }
-    return std::nullopt;
+    return firstCrossingEdges(ring);
 }
 
 }  // namespace rbcsph::membrane

@@ -63,8 +63,11 @@ struct ShapeMetrics {
 /// linear in u it peaks at a vertex abscissa, so the rims are exact maxima over vertices.
 ShapeMetrics measureShape(std::span<const Vec2> ring);
 
-/// Rotate the ring about its centroid so that its major axis lies along +x (the paper's section
-/// 3.2 cell) or along +y (section 3.1), and translate the centroid to `centre`.
+/// Rotate the ring about its centroid so that its major axis makes the angle `majorAxisAngle`
+/// (rad) with +x, and translate the centroid to `centre`.
+std::vector<Vec2> alignShape(std::span<const Vec2> ring, Real majorAxisAngle, Vec2 centre);
+/// The same with the major axis along +x (the paper's section 3.2 cell, angle 0) or along +y
+/// (section 3.1, angle pi/2).
 std::vector<Vec2> alignShape(std::span<const Vec2> ring, bool majorAxisVertical, Vec2 centre);
 
 /// Read a ring from a shape.csv written by `rbcsph relax`: one header line, then "x,y" in m, in

@@ -28,10 +28,17 @@ BuiltChannel buildLammpsPoiseuille(int nx, int ny) {
     return b;
 }
 
-std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile) {
-    Scene scene = buildScene(Case::fromFile(caseFile).spec());
+std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile,
+                                                    const std::vector<std::string>& overrides) {
+    Scene scene = buildScene(Case::fromFile(caseFile, overrides).spec());
     ParticleSet particles = std::move(scene.particles);
     return makeSimulation(scene, std::move(particles));
+}
+
+std::unique_ptr<sim::Simulation> makeVesselProblem(const std::string& name, const std::filesystem::path& casesDir) {
+    if (name == "stenosis") return makeCellSimulation(casesDir / "stenosis.toml");
+    if (name == "stenosis-flat") return makeCellSimulation(casesDir / "stenosis.toml", {"wall[0].severity=0"});
+    return nullptr;
 }
 
 }  // namespace rbcsph::scenario

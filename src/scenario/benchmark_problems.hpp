@@ -3,6 +3,8 @@
 /// the app and the benchmark programs hold no physics of their own.
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "scenario/channel.hpp"
 #include "sim/simulation.hpp"
@@ -16,6 +18,13 @@ namespace rbcsph::scenario {
 BuiltChannel buildLammpsPoiseuille(int nx, int ny);
 
 /// A case file built as `rbcsph run` builds it, force terms included (not initialised).
-std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile);
+std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile,
+                                                    const std::vector<std::string>& overrides = {});
+
+/// The vessel problems of `rbcsph bench` (docs/geometry.md, "Speed"), or null for another name:
+///   stenosis: cases/stenosis.toml (the cell carried through the stenosis);
+///   stenosis-flat: the same case with wall[0].severity = 0, the flat channel of the same width,
+///     length and resolution.
+std::unique_ptr<sim::Simulation> makeVesselProblem(const std::string& name, const std::filesystem::path& casesDir);
 
 }  // namespace rbcsph::scenario

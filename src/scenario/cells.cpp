@@ -28,7 +28,20 @@ void readCellKeys(io::Config& cfg, const ChannelCase& ch, CellsSpec& c) {
     cell.membraneDensity = cfg.real("membrane.density", 1098.0, Bounds::positive());
     cell.membraneViscosity = cfg.real("membrane.viscosity", 1e-3, Bounds::positive());
     cell.shape = cfg.string("membrane.shape", "relax");
-    cell.orientation = cfg.string("membrane.orientation", "across", {"across", "along"});
+    // The major axis: membrane.orientation ("across" pi/2, "along" 0) or membrane.angle; both
+    // only if they agree (a resolved configuration holds both).
+    const bool angleGiven = cfg.has("membrane.angle");
+    if (!angleGiven || cfg.has("membrane.orientation")) {
+        cell.orientation = cfg.string("membrane.orientation", "across", {"across", "along"});
+        const Real fromOrientation = cell.orientation == "across" ? std::numbers::pi / 2 : 0.0;
+        cell.angle = cfg.real("membrane.angle", fromOrientation);
+        if (std::fabs(std::sin(cell.angle - fromOrientation)) > 1e-9)
+            cfg.fail("membrane.angle", "contradicts membrane.orientation = \"" + cell.orientation +
+                                           "\" (give one of them)");
+    } else {
+        cell.orientation = "";
+        cell.angle = cfg.real("membrane.angle", 0.0);
+    }
     cell.centreX = cfg.real("membrane.centre_x", 0.5 * ch.length, Bounds::closed(0.0, ch.length));
     cell.centreY = cfg.real("membrane.centre_y", 0.5 * ch.width, Bounds::closed(0.0, ch.width));
     c.clearanceOverDx = cfg.real("membrane.clearance_over_dx", 0.75, Bounds::closed(0.0, 2.0));
@@ -77,11 +90,21 @@ std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, Real
         if (static_cast<int>(shape.size()) != cs.particles)
             throw UserError(cs.shape + ": has " + std::to_string(shape.size()) +
                             " points but membrane.particles = " + std::to_string(cs.particles));
-        std::vector<Vec2> ring = membrane::alignShape(shape, cs.orientation == "across", {cs.centreX, cs.centreY});
+        std::vector<Vec2> ring = membrane::alignShape(shape, cs.angle, {cs.centreX, cs.centreY});
         if (membrane::signedArea(ring) < 0) std::reverse(ring.begin() + 1, ring.end());  // counter-clockwise
-        for (const auto& r : ring)
-            if (r.y < dx || r.y > ch.width - dx)
-                throw UserError("membrane.centre_y: the cell would touch a wall (keep it at least one spacing away)");
+        const std::string where = ch.source + ": membrane.centre_x, centre_y = " + std::to_string(cs.centreX) + ", " +
+                                  std::to_string(cs.centreY) + " m: ";
+        if (ch.vessel) {
+            if (ch.vessel->signedDistance({cs.centreX, cs.centreY}) < 0)
+                throw UserError(where + "the cell's centre lies inside a wall");
+            for (const auto& r : ring)
+                if (ch.vessel->signedDistance(r) < dx)
+                    throw UserError(where + "the cell overlaps a wall (keep its membrane at least one spacing away)");
+        } else {
+            for (const auto& r : ring)
+                if (r.y < dx || r.y > ch.width - dx)
+                    throw UserError(where + "the cell would touch a wall (keep it at least one spacing away)");
+        }
         CellPart& part = parts[k];
         part.firstId = id;
         part.membraneCount = ring.size();
@@ -207,6 +230,11 @@ enum CellCol : std::size_t {
     kWrong, kCyto, kMem, kEl, kEb, kEs, kE, kPlasmaMean, kPlasmaMax
 };
 const std::vector<io::CsvColumn> kOutlineColumns{{"time", "s"}, {"index", "1"}, {"x", "m"}, {"y", "m"}};
+/// Columns of cell_vessel.csv (a cell among [[wall]] bodies).
+const std::vector<io::CsvColumn> kVesselColumns{{"time", "s"},    {"x", "m"},      {"vx", "m/s"},
+                                                {"front_x", "m"}, {"rear_x", "m"}, {"gap", "m"},
+                                                {"axis_y", "m"},  {"deformation_index", "1"}, {"E", "J/m"}};
+enum VesselCol : std::size_t { kVTime, kVX, kVVx, kVFront, kVRear, kVGap, kVAxis, kVDI, kVE };
 
 std::vector<Real> cellRow(Real t, const analysis::CellMetrics& m, const membrane::Energies& e) {
     return {t,
@@ -267,7 +295,32 @@ CellObserver::CellObserver(const CellsSpec& spec, const ChannelCase& ch, const C
       cellCsv_(openRunCsv(dir / "cell.csv", kCellColumns, resume)),
       outline_(openRunCsv(dir / "membrane.csv", kOutlineColumns, resume)),
       tracker_(cell.firstId, cell.membraneCount, 0.5 * ch.width) {
+    if (ch.vessel) {
+        // The axis at the cell: the middle of the fluid across the vertical line through its
+        // centroid (the channel's middle for plates at 0 and width).
+        const geometry::Walls* walls = ch.vessel.get();
+        const Real tol = 1e-6 * ch.spacing;
+        tracker_.setAxis([walls, tol](Vec2 c) {
+            if (!walls->isFluid(c)) return c.y;
+            const auto [a, b] = walls->openInterval(c, tol);
+            return 0.5 * (a + b);
+        });
+        vesselCsv_.emplace(openRunCsv(dir / "cell_vessel.csv", kVesselColumns, resume));
+        // The throat: the narrowest section (the first, if several).
+        throatGap_ = std::numeric_limits<Real>::infinity();
+        const auto along = static_cast<int>(std::lround(ch.length / ch.spacing));
+        for (int k = 0; k < 4 * along; ++k) {
+            const Real x = (k + 0.5) * ch.spacing / 4;
+            const Real g = walls->openHeight(x, tol);
+            if (g < throatGap_ - tol) { throatGap_ = g; throatX_ = x; }
+        }
+    }
     if (!resume) return;
+    if (ch.vessel) {
+        const auto& flat = checkpointArray(*resume, "cell.vessel_rows");
+        const std::size_t w = kVesselColumns.size();
+        for (std::size_t k = 0; k + w <= flat.size(); k += w) vesselRows_.emplace_back(flat.begin() + k, flat.begin() + k + w);
+    }
     const auto& flat = checkpointArray(*resume, "cell.rows");
     const std::size_t w = kCellColumns.size();
     for (std::size_t k = 0; k + w <= flat.size(); k += w) rows_.emplace_back(flat.begin() + k, flat.begin() + k + w);
@@ -288,6 +341,16 @@ void CellObserver::sample(const sim::Simulation& s) {
     row.push_back(vmax);
     cellCsv_.row(row);
     cellCsv_.flush();
+    if (vesselCsv_) {
+        Real front = -std::numeric_limits<Real>::infinity(), rear = -front;
+        for (const Vec2& p : tracker_.ring()) { front = std::max(front, p.x); rear = std::min(rear, p.x); }
+        const Real gap = channel_.vessel->openHeight(m.centroid.x, 1e-6 * channel_.spacing);
+        std::vector<Real> v{s.time(), m.centroid.x, m.velocity.x, front, rear, gap, tracker_.lastAxisY(),
+                            m.deformationIndex, row[kE]};
+        vesselCsv_->row(v);
+        vesselCsv_->flush();
+        vesselRows_.push_back(std::move(v));
+    }
     rows_.push_back(std::move(row));
     // Guards of the cell (issue 6): no fluid on the wrong side, no self-crossing membrane.
     if (m.wrongSide > 0)
@@ -314,6 +377,11 @@ void CellObserver::save(io::Checkpoint& state) const {
     const Vec2 axis = tracker_.axisDirection();
     state.extra["cell.axis"] = {axis.x, axis.y};
     state.extra["cell.clamped"] = {static_cast<Real>(force_.clampedAnglesTotal())};
+    if (vesselCsv_) {
+        std::vector<Real> vflat;
+        for (const auto& r : vesselRows_) vflat.insert(vflat.end(), r.begin(), r.end());
+        state.extra["cell.vessel_rows"] = std::move(vflat);
+    }
 }
 
 /// Headline metrics from the rows of cell.csv; time averages over the second half of the run
@@ -377,6 +445,32 @@ void CellObserver::summarise(const sim::Simulation&, io::Json& j) const {
         .set("membrane_rotation_mean_rad_per_s", mean(col(kMem, half)))
         .set("clamped_bend_angles", force_.clampedAnglesTotal())
         .set("final_energy_J_per_m", force_.energies().total());
+    if (!vesselCsv_ || vesselRows_.empty()) return;
+    // The cell and the throat: the first image of the throat ahead of the cell's start (x is
+    // unwrapped along a periodic vessel), when its front reaches it and its rear leaves it.
+    constexpr Real nan = std::numeric_limits<Real>::quiet_NaN();
+    const Real L = channel_.length;
+    const auto& v0 = vesselRows_.front();
+    Real throat = throatX_;
+    if (channel_.periodic) throat += L * std::ceil((v0[kVX] - throatX_) / L);
+    Real arrival = nan, exit = nan, crossing = nan, diMax = -1, diMaxX = nan, diMaxT = nan;
+    for (const auto& r : vesselRows_) {
+        if (std::isnan(arrival) && r[kVFront] >= throat) arrival = r[kVTime];
+        if (std::isnan(crossing) && r[kVX] >= throat) crossing = r[kVTime];
+        if (std::isnan(exit) && r[kVRear] >= throat) exit = r[kVTime];
+        if (r[kVDI] > diMax) { diMax = r[kVDI]; diMaxX = r[kVX]; diMaxT = r[kVTime]; }
+    }
+    j.set("throat_x_m", throat)
+        .set("throat_gap_m", throatGap_)
+        .set("throat_front_arrival_s", arrival)
+        .set("throat_centroid_crossing_s", crossing)
+        .set("throat_rear_exit_s", exit)
+        .set("throat_transit_time_s", exit - arrival)
+        .set("initial_deformation_index", v0[kVDI])
+        .set("max_deformation_index", diMax)
+        .set("max_deformation_index_time_s", diMaxT)
+        .set("max_deformation_index_x_m", diMaxX)
+        .set("max_deformation_index_from_throat_m", diMaxX - throat);
 }
 
 }  // namespace rbcsph::scenario

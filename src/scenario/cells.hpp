@@ -5,6 +5,7 @@
 /// shear (walls moving in opposite directions) are the same scene with different keys; see
 /// cases/poiseuille.toml and cases/shear.toml.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,8 @@ struct CellSpec {
     Real membraneDensity = 1098;     ///< kg/m^3 (paper Table 1)
     Real membraneViscosity = 1e-3;   ///< Pa s
     std::string shape = "relax";     ///< "relax" (computed now) or a shape.csv path
-    std::string orientation = "across";  ///< major axis "across" the channel (y) or "along" it (x)
+    std::string orientation = "across";  ///< major axis "across" the channel (y) or "along" it (x); "" when given by angle
+    Real angle = 1.5707963267948966; ///< membrane.angle: the rest shape's major axis from +x (rad); from orientation by default
     Real centreX = 0, centreY = 0;   ///< m (defaults: middle of the channel)
     membrane::MembraneParams params{};
 };
@@ -67,7 +69,9 @@ struct CellPart {
     Real membraneTimeStep = 0;   ///< stability limit of the membrane springs (s)
 };
 
-/// Rest shapes (relaxed now or loaded), rotated and placed; the lattice sites of `fluid` inside
+/// Rest shapes (relaxed now or loaded), rotated to membrane.angle and placed (UserError naming
+/// the case file if a ring comes closer than one spacing to a wall: the [walls] plates, or the
+/// [[wall]] bodies, in which case its centre may not lie inside one); the lattice sites of `fluid` inside
 /// each ring become its cytoplasm, those within the clearance of a membrane are removed; the
 /// membranes come first (ids 0.., cell by cell), then the remaining sites in their order (paper
 /// Figure 4). Sets the cells' materials, the drive and the repulsion wiring (its "auto"
@@ -97,6 +101,11 @@ private:
     const CellPart& cell_;
     coupling::MembraneForce& force_;  ///< its clamp count is restored on resume
     io::CsvWriter cellCsv_, outline_;
+    /// In a vessel of [[wall]] bodies: cell_vessel.csv (the cell against x: its front and rear,
+    /// the gap and axis there) and the throat (the narrowest section) it passes.
+    std::optional<io::CsvWriter> vesselCsv_;
+    std::vector<std::vector<Real>> vesselRows_;
+    Real throatX_ = 0, throatGap_ = 0;
     analysis::CellTracker tracker_;
     /// Every row of cell.csv, kept for the summary (and in checkpoints, so that a resumed run's
     /// summary is the uninterrupted run's).

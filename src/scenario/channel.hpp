@@ -1,6 +1,7 @@
 #pragma once
-/// \file Channel flows between two walls, periodic along x: start-up Poiseuille (body force)
-/// and Couette (moving walls), the solver's validation cases (Morris, Fox & Zhu 1997).
+/// \file The fluid of a scene and its walls: the lattice with the [walls] plates of a channel
+/// periodic along x (start-up Poiseuille and Couette, the solver's validation cases; Morris, Fox
+/// & Zhu 1997), or with [[wall]] bodies of any shape (walls.hpp), periodic or in a closed box.
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -8,18 +9,22 @@
 #include <vector>
 
 #include "core/particles.hpp"
+#include "analysis/profile.hpp"
 #include "integrate/timestep.hpp"
 #include "io/config.hpp"
 #include "io/csv_writer.hpp"
 #include "scenario/run_output.hpp"
+#include "scenario/walls.hpp"
 #include "sim/simulation.hpp"
 
 namespace rbcsph::scenario {
 
 /// The keys of a channel case (SI units); see cases/poiseuille_startup.toml.
 struct ChannelCase {
+    std::string source;          ///< the case file (or source name), for messages of later checks
     Real length = 0;             ///< domain.length: periodic extent along x (m)
     Real width = 0;              ///< domain.width: wall to wall along y (m)
+    bool periodic = true;        ///< domain.periodic: periodic along x, or a closed box
     Real spacing = 0;            ///< fluid.spacing: lattice spacing dx (m)
     Real density = 1025;         ///< fluid.density: plasma reference density (kg/m^3)
     Real viscosity = 1e-3;       ///< fluid.viscosity (Pa s)
@@ -28,8 +33,12 @@ struct ChannelCase {
     Real backgroundPressure = 0; ///< fluid.background_pressure (Pa)
     Real hOverDx = 1.3;          ///< sph.h_over_dx: smoothing length / spacing
     Real bodyForce = 0;          ///< drive.body_force (m/s^2 along +x)
-    Real bottomVelocity = 0;     ///< walls.bottom_velocity (m/s)
-    Real topVelocity = 0;        ///< walls.top_velocity (m/s)
+    Real bottomVelocity = 0;     ///< walls.bottom_velocity (m/s; [walls] plates only)
+    Real topVelocity = 0;        ///< walls.top_velocity (m/s; [walls] plates only)
+    /// [[wall]] bodies (and walls.layout), if the case has any; then
+    /// `vessel` is their geometry. Without them, the [walls] plates at y = 0 and y = width.
+    std::optional<WallsSpec> bodies;
+    std::shared_ptr<const geometry::Walls> vessel;
     Real wallRepulsion = 0;      ///< walls.repulsion: Monaghan 1994 strength D (m^2/s^2), 0 = off
     Real endTime = 0;            ///< time.end (s)
     std::optional<Real> dt;      ///< time.dt (s) or auto
@@ -60,6 +69,7 @@ struct BuiltChannel {
     sim::SimulationParams params;
     ParticleSet particles;
     int across = 0, along = 0, wallLayers = 0;
+    Real gap = 0;  ///< the widest passage of the fluid: twice the largest distance to a wall (m)
     Real soundSpeed = 0;
     bool soundSpeedAuto = false;
     integrate::TimeStepLimits limits;
@@ -68,11 +78,18 @@ struct BuiltChannel {
 };
 
 /// Lattice of plasma particles in [0, length) x [0, width) at spacing dx (offset dx/2), wall
-/// layers of the same lattice below 0 and above width covering the kernel support.
+/// layers of the same lattice below 0 and above width covering the kernel support. With
+/// [[wall]] bodies: the fluid and the walls' particles as geometry::layParticles lays them (the
+/// walls only within reach of the fluid); the walls stay in place and carry their surface
+/// velocity (SimulationParams::wallsMove = false).
 BuiltChannel buildChannel(const ChannelCase& c);
 
 /// Analytic start-up velocity for this case (superposition of Poiseuille and Couette).
 Real channelAnalytic(const ChannelCase& c, Real y, Real t);
+/// The same for the flat channel `f` (walls at f.y0 and f.y0 + f.width) with c's fluid and drive.
+Real channelAnalytic(const ChannelCase& c, const FlatChannel& f, Real y, Real t);
+/// The [walls] plates of a channel case as a FlatChannel.
+FlatChannel plateChannel(const ChannelCase& c);
 
 /// The outputs of a channel of fluid between plates (issue 2's validation): at every frame the
 /// plasma's binned x-velocity against the analytic start-up profile (profiles.csv) and its
@@ -80,7 +97,9 @@ Real channelAnalytic(const ChannelCase& c, Real y, Real t);
 /// one (profile.csv) and the errors in summary.json.
 class ChannelProfiles final : public RunObserver {
 public:
-    ChannelProfiles(const ChannelCase& c, int bins, const std::filesystem::path& dir, const io::Checkpoint* resume);
+    /// `at`: where each bin is compared with the series (BinAt::Centre for lattice rows).
+    ChannelProfiles(const ChannelCase& c, const FlatChannel& f, int bins, const std::filesystem::path& dir,
+                    const io::Checkpoint* resume, analysis::BinAt at = analysis::BinAt::Centre);
     void frame(const sim::Simulation& s) override;
     void finish(const sim::Simulation& s) override;
     void save(io::Checkpoint& c) const override;
@@ -89,7 +108,9 @@ public:
 
 private:
     const ChannelCase& c_;
+    FlatChannel f_;
     int bins_;
+    analysis::BinAt at_;
     std::filesystem::path dir_;
     Real peak_;
     io::CsvWriter profiles_;

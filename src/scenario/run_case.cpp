@@ -87,7 +87,9 @@ int runCase(const RunOptions& opt) {
         if (!o->headline().empty()) headline += "; " + o->headline();
     std::fprintf(stderr, "rbcsph: done in %.1f s; summary in %s%s\n", wall, (opt.out / "summary.json").c_str(),
                  headline.c_str());
-    if (opt.plots) runPlotScript(opt.scriptsDir, scene.cells.empty() ? "plot_channel.py" : "plot_cell.py", opt.out);
+    if (opt.plots)
+        runPlotScript(opt.scriptsDir,
+                      !scene.cells.empty() ? "plot_cell.py" : scene.walls ? "plot_vessel.py" : "plot_channel.py", opt.out);
     return kExitOk;
 }
 

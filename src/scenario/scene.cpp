@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "scenario/wall_outputs.hpp"
 
 namespace rbcsph::scenario {
 
@@ -36,6 +37,8 @@ Scene buildScene(const CaseSpec& spec) {
     s.across = b.across;
     s.along = b.along;
     s.wallLayers = b.wallLayers;
+    s.gap = b.gap;
+    s.walls = spec.channel.vessel;
     s.soundSpeed = b.soundSpeed;
     s.soundSpeedAuto = b.soundSpeedAuto;
     s.limits = b.limits;
@@ -81,21 +84,45 @@ std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
                                                         const std::vector<coupling::MembraneForce*>& membranes,
                                                         const std::filesystem::path& dir, const io::Checkpoint* resume) {
     std::vector<std::unique_ptr<RunObserver>> obs;
-    if (!scene.spec.cells) {
-        obs.push_back(std::make_unique<ChannelProfiles>(scene.spec.channel, scene.across, dir, resume));
-        return obs;
+    const ChannelCase& ch = scene.spec.channel;
+    if (!scene.walls) {
+        if (!scene.spec.cells) {
+            obs.push_back(std::make_unique<ChannelProfiles>(ch, plateChannel(ch), scene.across, dir, resume));
+            return obs;
+        }
+    } else {
+        obs.push_back(std::make_unique<WallsObserver>(ch, scene.gap, dir, resume));
+        if (!scene.spec.cells) {
+            if (const auto f = flatChannel(*scene.walls, ch.spacing))
+                obs.push_back(std::make_unique<ChannelProfiles>(
+                    ch, *f, std::max(1, static_cast<int>(std::lround(f->width / ch.spacing))), dir, resume,
+                    analysis::BinAt::Mean));
+            if (const auto a = annulus(*ch.bodies)) obs.push_back(std::make_unique<AnnulusProfiles>(ch, *a, dir, resume));
+            if (ch.periodic && ch.bodyForce != 0) obs.push_back(std::make_unique<SectionFlux>(ch, dir, resume));
+            return obs;
+        }
     }
     // cell.csv and membrane.csv hold one cell (a case has one [membrane]).
     RBCSPH_CHECK_EQ(scene.cells.size(), std::size_t{1});
     RBCSPH_CHECK_EQ(membranes.size(), scene.cells.size());
-    obs.push_back(std::make_unique<CellObserver>(*scene.spec.cells, scene.spec.channel, scene.cells[0], *membranes[0],
-                                                 dir, resume));
+    obs.push_back(std::make_unique<CellObserver>(*scene.spec.cells, ch, scene.cells[0], *membranes[0], dir, resume));
     return obs;
 }
 
 std::string describeScene(const Scene& s) {
     char b[768];
     const char* speed = s.soundSpeedAuto ? "auto, Morris 1997" : "given";
+    if (s.cells.empty() && s.walls) {
+        std::snprintf(b, sizeof b,
+                      "rbcsph: vessel: %zu fluid particles (%d x %d lattice, %s box), %zu wall particles (%s layout, %d "
+                      "layers, %zu bodies); widest passage %.4g m, h = %.4g m, c = %.4g m/s (%s)\n"
+                      "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s, force %.3g s\n",
+                      s.count(Phase::Plasma), s.along, s.across, s.params.box.periodic ? "periodic" : "closed",
+                      s.count(Phase::Wall), geometry::wallLayoutName(s.spec.channel.bodies->layout), s.wallLayers,
+                      s.walls->size(), s.gap, s.params.fluid.h, s.soundSpeed, speed, s.params.dt, s.dtChoice.c_str(),
+                      s.limits.cfl, s.limits.viscous, s.limits.force);
+        return b;
+    }
     if (s.cells.empty()) {
         std::snprintf(b, sizeof b,
                       "rbcsph: channel %d x %d fluid particles + %d wall layers per side (%zu particles), "

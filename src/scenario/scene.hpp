@@ -22,8 +22,12 @@ struct Scene {
     sim::SimulationParams params;
     ParticleSet particles;        ///< the whole system, in id order
     std::vector<CellPart> cells;  ///< the cells, in the id order of their membranes
+    /// The [[wall]] bodies' geometry (null for the [walls] plates of a channel): what a part
+    /// placed in the scene asks "is this point fluid, how far is the nearest wall".
+    std::shared_ptr<const geometry::Walls> walls;
     // The build's choices, for the log and summary.json.
     int across = 0, along = 0, wallLayers = 0;  ///< the lattice: sites across, along; wall layers per side
+    Real gap = 0;                 ///< the fluid's widest passage (m): twice its largest distance to a wall
     Real soundSpeed = 0;
     bool soundSpeedAuto = false;
     integrate::TimeStepLimits limits;  ///< the fluid's limits (the membranes': CellPart)
@@ -49,8 +53,11 @@ Scene buildScene(const CaseSpec& spec);
 std::unique_ptr<sim::Simulation> makeSimulation(const Scene& scene, ParticleSet particles,
                                                 std::vector<coupling::MembraneForce*>* membranes = nullptr);
 
-/// The outputs of the scene's parts for a run in `dir`: the channel's profiles (a scene of
-/// fluid and plates alone) or each cell's metrics. `membranes` as from makeSimulation.
+/// The outputs of the scene's parts for a run in `dir`: the walls' (wall_outputs.hpp: walls.csv
+/// and their guard; for fluid alone, the Taylor-Couette profiles between concentric circles and
+/// the flux through the sections of a periodic vessel driven by a body force), the channel's
+/// profiles (fluid alone between walls that form a flat channel), or each cell's metrics.
+/// `membranes` as from makeSimulation.
 std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
                                                         const std::vector<coupling::MembraneForce*>& membranes,
                                                         const std::filesystem::path& dir, const io::Checkpoint* resume);

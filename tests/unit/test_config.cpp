@@ -244,5 +244,59 @@ TEST(Config, FailNamesTheValueOfAKeyPresentInTheFile) {
               "f.toml: time.dt = 2.0: must not exceed time.end");
 }
 
+
+TEST(Config, ArraysOfTablesPointsAndPaths) {
+    // [[wall]] tables (issue 12): their keys are "wall[i].name"; a point is [x, y]; a file name
+    // is taken relative to the case file and recorded absolute.
+    const auto dir = std::filesystem::temp_directory_path() / "rbcsph_config_walls";
+    std::filesystem::create_directories(dir);
+    {
+        std::ofstream(dir / "case.toml") << "[[wall]]\nshape = \"circle\"\ncentre = [1, 2.5]\n\n"
+                                            "[[wall]]\nshape = \"polygon\"\nfile = \"outline.csv\"\n";
+    }
+    Config cfg = Config::fromFile(dir / "case.toml");
+    ASSERT_EQ(cfg.tableCount("wall"), 2u);
+    EXPECT_EQ(cfg.tableCount("nothing"), 0u);
+    EXPECT_EQ(cfg.string("wall[0].shape", ""), "circle");
+    const Vec2 c = cfg.requiredVec2("wall[0].centre");
+    EXPECT_EQ(c, (Vec2{1.0, 2.5}));
+    EXPECT_EQ(cfg.string("wall[1].shape", ""), "polygon");
+    EXPECT_EQ(cfg.requiredPath("wall[1].file"), (std::filesystem::absolute(dir) / "outline.csv").lexically_normal());
+    cfg.finish();
+    // The resolved configuration holds the tables again, with the absolute path, and reads back.
+    Config again = Config::fromString(cfg.resolvedToml(), "resolved");
+    ASSERT_EQ(again.tableCount("wall"), 2u);
+    EXPECT_EQ(again.requiredVec2("wall[0].centre"), c);
+    EXPECT_EQ(again.requiredPath("wall[1].file"), (std::filesystem::absolute(dir) / "outline.csv").lexically_normal());
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Config, ArraysOfTablesRefuseWhatIsWrong) {
+    Config bad = Config::fromString("[[wall]]\ncentre = [1, 2, 3]\n", "w.toml");
+    EXPECT_TRUE(contains(userErrorOf([&] { bad.requiredVec2("wall[0].centre"); }),
+                         "w.toml: wall[0].centre = [1, 2, 3]: expected an array of two numbers [x, y]"));
+    Config cfg = Config::fromString("[[wall]]\nshape = \"circle\"\nradus = 1.0\n", "w.toml");
+    cfg.string("wall[0].shape", "");
+    cfg.real("wall[0].radius", 1.0);
+    const std::string unknown = userErrorOf([&] { cfg.finish(); });
+    EXPECT_TRUE(contains(unknown, "wall[0].radus")) << unknown;
+    EXPECT_TRUE(contains(unknown, "did you mean 'wall[0].radius'")) << unknown;
+    Config table = Config::fromString("[wall]\nshape = \"circle\"\n", "t.toml");
+    EXPECT_TRUE(contains(userErrorOf([&] { table.tableCount("wall"); }), "expected [[wall]] tables"));
+    // A misspelt [[walls]] is not silently ignored (its keys are unknown).
+    Config typo = Config::fromString("[[walls]]\nshape = \"circle\"\n", "t.toml");
+    EXPECT_EQ(typo.tableCount("wall"), 0u);
+    EXPECT_TRUE(contains(userErrorOf([&] { typo.finish(); }), "walls[0].shape"));
+}
+
+TEST(Config, OverridesAddressExistingTablesOnly) {
+    Config cfg = Config::fromString("[[wall]]\nseverity = 0.4\n", "o.toml");
+    cfg.applyOverride("wall[0].severity=0");
+    EXPECT_EQ(cfg.real("wall[0].severity", 1.0), 0.0);
+    EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("wall[3].severity=0"); }),
+                         "is not one of the case's [[wall]] tables"));
+    EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("wall.severity[0]=0"); }), "expected section.key=value"));
+}
+
 }  // namespace
 }  // namespace rbcsph::io

@@ -70,6 +70,71 @@ def drop(prefix, text=BASE):
     return "".join(l for l in text.splitlines(keepends=True) if not l.startswith(prefix))
 
 
+# A cell in a stenosed capillary (cases/stenosis.toml, shortened): the base of the cases with a
+# cell among [[wall]] bodies.
+CELL = """\
+[case]
+kind = "cell"
+
+[domain]
+length = 30.0e-6
+width = 10.0e-6
+
+[fluid]
+spacing = 0.2e-6
+
+[membrane]
+orientation = "along"
+centre_x = 6.0e-6
+centre_y = 5.0e-6
+
+[drive]
+body_force = 234.0
+
+[[wall]]
+shape = "stenosis"
+centre_x = 15.0e-6
+length = 10.0e-6
+severity = 0.4
+
+[time]
+end = 1.0e-5
+
+[output]
+interval = 5.0e-6
+"""
+
+# Walls as bodies: the channel base with its [walls] plates given as [[wall]] tables.
+WALLS = drop("bottom_velocity", drop("top_velocity", drop("[walls]"))) + """
+[[wall]]
+shape = "plate"
+y = 0.0
+solid = "below"
+
+[[wall]]
+shape = "plate"
+y = 1.0e-3
+solid = "above"
+"""
+
+
+def walls(*tables, base=WALLS.split("\n[[wall]]")[0] + "\n"):
+    """The channel base with these [[wall]] tables (each a string of key = value lines)."""
+    return base + "".join("\n[[wall]]\n" + t.strip() + "\n" for t in tables)
+
+
+PLATES = ('shape = "plate"\ny = 0.0\nsolid = "below"', 'shape = "plate"\ny = 1.0e-3\nsolid = "above"')
+
+# Outline files the polygon cases name (relative to the case file).
+OUTLINES = {
+    "outline_bowtie.csv": "x,y\n1e-4,1e-4\n2e-4,3e-4\n2e-4,1e-4\n1e-4,3e-4\n",
+    "outline_two_points.csv": "x,y\n1e-4,1e-4\n2e-4,1e-4\n",
+    "outline_repeated.csv": "x,y\n1e-4,1e-4\n2e-4,1e-4\n2e-4,3e-4\n2e-4,1e-4\n1e-4,3e-4\n",
+    "outline_bad_number.csv": "x,y\n1e-4,1e-4\n2e-4,abc\n1e-4,3e-4\n",
+    "outline_outside.csv": "x,y\n1e-4,1e-4\n2e-4,1e-4\n2e-4,1.2e-3\n",
+    "outline_seams.csv": "x,y\n0,0\n2.5e-4,0\n2.5e-4,1e-3\n0,5e-4\n",
+}
+
 rng = random.Random(20261214)
 garbage = bytes(rng.randrange(256) for _ in range(4096))
 garbage_no_nul = bytes(b if b else 1 for b in garbage)
@@ -192,12 +257,68 @@ CASES = [
     # --- values that must not break the one-line message ------------------------------------
     ("multiline_string_value", sub("eos =", 'eos = """lin\near"""'), "fluid.eos", "a value with a newline"),
     ("long_string_value", sub("eos =", 'eos = "' + "x" * 100000 + '"'), "fluid.eos", "a 100 kB value"),
+    # --- walls of any shape (issue 12) --------------------------------------------------------
+    ("wall_polygon_self_crossing", walls(*PLATES, 'shape = "polygon"\nfile = "outline_bowtie.csv"\nsolid = "inside"'),
+     "crosses itself", "an outline whose edges cross"),
+    ("wall_polygon_two_vertices", walls(*PLATES, 'shape = "polygon"\nfile = "outline_two_points.csv"\nsolid = "inside"'),
+     "at least 3", "an outline of two vertices"),
+    ("wall_polygon_repeated_point", walls(*PLATES, 'shape = "polygon"\nfile = "outline_repeated.csv"\nsolid = "inside"'),
+     "vertices 2 and 4", "an outline with a vertex given twice"),
+    ("wall_polygon_bad_number", walls(*PLATES, 'shape = "polygon"\nfile = "outline_bad_number.csv"\nsolid = "inside"'),
+     "expected two finite numbers", "an outline with a word for a number"),
+    ("wall_polygon_missing_file", walls(*PLATES, 'shape = "polygon"\nfile = "no_such_outline.csv"\nsolid = "inside"'),
+     "cannot open outline file", "an outline file that does not exist"),
+    ("wall_polygon_outside_box", walls(*PLATES, 'shape = "polygon"\nfile = "outline_outside.csv"\nsolid = "inside"'),
+     "lies outside the box", "an outline beyond the box"),
+    ("wall_polygon_seams_mismatch", walls('shape = "polygon"\nfile = "outline_seams.csv"\nsolid = "outside"'),
+     "do not match", "a periodic outline that does not continue into the next period"),
+    ("wall_circle_outside_box", walls(*PLATES, 'shape = "circle"\ncentre = [1.25e-4, 9.5e-4]\nradius = 1.0e-4\nsolid = "inside"'),
+     "leaves the box", "a circle beyond the box"),
+    ("wall_circle_meets_own_image", walls(*PLATES, 'shape = "circle"\ncentre = [1.25e-4, 5.0e-4]\nradius = 1.2e-4\nsolid = "inside"'),
+     "own periodic image", "a circle as wide as the periodic length"),
+    ("wall_circle_centre_scalar", walls(*PLATES, 'shape = "circle"\ncentre = 5.0e-4\nradius = 1.0e-4\nsolid = "inside"'),
+     "wall[2].centre", "a number for a point"),
+    ("wall_walls_leave_no_fluid", walls('shape = "plate"\ny = 1.0e-3\nsolid = "below"'), "leave no fluid",
+     "a plate with everything below it solid"),
+    ("wall_no_wall_to_the_edge", walls('shape = "circle"\ncentre = [1.25e-4, 5.0e-4]\nradius = 5.0e-5\nsolid = "inside"'),
+     "box edge y = 0", "an obstacle but no plates: fluid meets the box's bottom"),
+    ("wall_closed_box_no_wall", add("domain", "periodic = false", walls(*PLATES)), "domain.periodic",
+     "a closed box of plates only: fluid meets its ends"),
+    ("closed_box_with_plates", add("domain", "periodic = false"), "domain.periodic",
+     "a closed box with the [walls] plates only"),
+    ("wall_severity_above", walls('shape = "stenosis"\nlength = 2.0e-4\nseverity = 0.95'), "wall[0].severity",
+     "severity beyond 0.9"),
+    ("wall_severity_negative", walls('shape = "stenosis"\nlength = 2.0e-4\nseverity = -0.1'), "wall[0].severity",
+     "negative severity"),
+    ("wall_stenosis_longer_than_period", walls('shape = "stenosis"\nlength = 5.0e-4\nseverity = 0.3'),
+     "wall[0].length", "a bump longer than the periodic length"),
+    ("wall_unknown_shape", walls('shape = "square"\ny = 0.0'), "wall[0].shape", "a shape that does not exist"),
+    ("wall_missing_shape", walls('y = 0.0\nsolid = "below"', PLATES[1]), "wall[0].shape", "a table without its shape"),
+    ("wall_key_of_another_shape", walls('shape = "plate"\ny = 0.0\nsolid = "below"\nradius = 1.0e-4', PLATES[1]),
+     "wall[0].radius", "a circle's key in a plate"),
+    ("wall_plate_outside_box", walls('shape = "plate"\ny = -1.0e-4\nsolid = "below"', PLATES[1]), "wall[0].y",
+     "a plate below the box"),
+    ("wall_bad_solid", walls('shape = "plate"\ny = 0.0\nsolid = "inside"', PLATES[1]), "wall[0].solid",
+     "a circle's side for a plate"),
+    ("wall_with_legacy_velocity", walls(*PLATES) + "\n[walls]\ntop_velocity = 1.0e-5\n", "walls.top_velocity",
+     "a [walls] plate velocity beside [[wall]] tables"),
+    ("wall_as_table", WALLS.split("\n[[wall]]")[0] + "\n[wall]\nshape = \"plate\"\n", "expected [[wall]] tables",
+     "[wall] instead of [[wall]]"),
+    ("wall_misspelt_array", WALLS.replace("[[wall]]", "[[walls]]"), "walls[0].shape", "[[walls]] for [[wall]]"),
+    ("cell_overlaps_wall", sub("orientation =", 'orientation = "across"', sub("centre_x =", "centre_x = 15.0e-6", CELL)),
+     "overlaps a wall", "a cell placed across the throat, taller than it"),
+    ("cell_inside_wall", sub("centre_y =", "centre_y = 1.0e-6", sub("centre_x =", "centre_x = 15.0e-6", CELL)), "lies inside a wall",
+     "a cell centred inside the stenosed wall"),
+    ("cell_angle_contradicts_orientation", add("membrane", "angle = 0.5", CELL), "membrane.angle",
+     "an angle that is not the orientation's"),
 ]
 
 
 def main():
     for old in HERE.glob("*.toml"):
         old.unlink()
+    for name, text in OUTLINES.items():
+        (HERE / name).write_text(text)
     rows = ["# file\texit_code\tmessage_substring\tfault"]
     names = set()
     for name, text, expect, fault in CASES:
