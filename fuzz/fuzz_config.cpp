@@ -65,6 +65,11 @@ int readChannelKeys(Config& cfg) {
     attempt([&] { cfg.integer("limits.max_memory_bytes", 8LL << 30, 1, std::int64_t{1} << 50); });
     attempt([&] { cfg.stringList("output.fields", {"velocity"}, {"velocity", "density", "pressure"}); });
     attempt([&] { cfg.stringList("output.tags", {}); });
+    // [[wall]] tables (issue 12): an array of tables, a point, a file name.
+    attempt([&] { cfg.tableCount("wall"); });
+    attempt([&] { cfg.string("wall[0].shape", "plate", {"plate", "circle", "stenosis", "polygon"}); });
+    attempt([&] { cfg.requiredVec2("wall[0].centre", Bounds::positive()); });
+    attempt([&] { cfg.requiredPath("wall[1].file"); });
     (void)cfg.has("domain");
     (void)cfg.has("fluid.spacing");
     attempt([&] { cfg.fail("domain.length", "cross-key check"); });

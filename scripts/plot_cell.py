@@ -8,6 +8,10 @@
                  cytoplasm's velocity relative to the cell (its circulation)
   cell_series.png  cell velocity (with the plasma's mean and max), inclination, tagged
                  material angle (unwrapped) and deformation index against time
+  cell_vessel.png  among [[wall]] bodies (cell_vessel.csv): the cell's outlines in the vessel as
+                 it passes the throat, and its speed, deformation index and energy against x
+                 with the vessel's gap (walls drawn as their particles, walls.csv)
+  phases.png     among [[wall]] bodies: the particles of the first frame coloured by phase
 
     /usr/bin/python3 scripts/plot_cell.py RUN_DIR [--velocity-time T]
 """
@@ -50,6 +54,16 @@ def frames_of(run):
     return [(float(d.get("timestep")), run / d.get("file")) for d in root.iter("DataSet")]
 
 
+def draw_walls(ax, run, cfg, shift=0.0):
+    """The walls as they are: their particles (walls.csv) for [[wall]] bodies, else the plates."""
+    if (run / "walls.csv").exists():
+        w = read_csv(run / "walls.csv")
+        ax.plot((w["x"] - shift) * 1e6, w["y"] * 1e6, ".", color="k", ms=1.2)
+        return
+    ax.axhline(0, color="k", lw=2)
+    ax.axhline(cfg["width"] * 1e6, color="k", lw=2)
+
+
 def outlines(run, cfg, mem, out):
     times = np.unique(mem["time"])
     L = cfg["length"]
@@ -66,8 +80,12 @@ def outlines(run, cfg, mem, out):
             ax.fill(np.append(xs, xs[0]), np.append(y, y[0]) * 1e6, color="tab:red", alpha=0.35)
             ax.plot(np.append(xs, xs[0]), np.append(y, y[0]) * 1e6, "-", color="tab:red", lw=1)
             ax.text(k * 9.0, -1.0, f"{t * 1e3:.1f} ms", ha="center", fontsize=9)
-        ax.axhline(0, color="k", lw=2)
-        ax.axhline(W * 1e6, color="k", lw=2)
+        if (run / "walls.csv").exists():
+            ax.axhline(0, color="k", lw=0.5, ls=":")
+            ax.axhline(W * 1e6, color="k", lw=0.5, ls=":")
+        else:
+            ax.axhline(0, color="k", lw=2)
+            ax.axhline(W * 1e6, color="k", lw=2)
         ax.set_xlim(-5, 9.0 * (len(pick) - 1) + 5)
         ax.set_ylim(-1.8, W * 1e6 + 0.5)
         ax.set_title("Cell shape in Poiseuille flow (flow to the right), paper Fig. 5")
@@ -80,8 +98,7 @@ def outlines(run, cfg, mem, out):
             ax.plot(np.append(x, x[0]), np.append(y, y[0]), "-", color=col, lw=1, label=f"{t * 1e3:.2f} ms")
             ax.plot(x[0], y[0], "o", color="k", ms=6)
             ax.plot(x[0], y[0], "o", color=col, ms=3)
-        ax.axhline(0, color="k", lw=2)
-        ax.axhline(W * 1e6, color="k", lw=2)
+        draw_walls(ax, run, cfg)
         ax.legend(fontsize=7, loc="upper right")
         ax.set_title("Tank-treading: tagged particle 0 (dots) moves clockwise, paper Fig. 6")
     ax.set_aspect("equal")
@@ -162,6 +179,72 @@ def series(cell, cfg, summary, out):
     plt.close(fig)
 
 
+def vessel(run, cfg, mem, summary, out):
+    """The cell in a vessel of [[wall]] bodies: outlines as it passes, metrics against x."""
+    v = read_csv(run / "cell_vessel.csv")
+    L = cfg["length"]
+    fig, ax = plt.subplots(4, 1, figsize=(10, 10), gridspec_kw={"height_ratios": [2.2, 1, 1, 1]}, sharex=True)
+    w = read_csv(run / "walls.csv")
+    # Outlines unwrapped along x; the walls drawn over every period the cell crosses.
+    times = np.unique(mem["time"])
+    pick = times[np.linspace(0, len(times) - 1, min(8, len(times))).round().astype(int)]
+    xmin, xmax = mem["x"].min(), mem["x"].max()
+    for k in range(int(np.floor(xmin / L)) - 1, int(np.ceil(xmax / L)) + 1):
+        ax[0].plot((w["x"] + k * L) * 1e6, w["y"] * 1e6, ".", color="k", ms=1.0)
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(pick)))
+    for t, col in zip(pick, colors):
+        m = mem["time"] == t
+        x, y = mem["x"][m] * 1e6, mem["y"][m] * 1e6
+        ax[0].fill(np.append(x, x[0]), np.append(y, y[0]), color=col, alpha=0.5, label=f"{t * 1e3:.2f} ms")
+    throat = summary.get("throat_x_m")
+    ax[0].set_xlim(xmin * 1e6 - 2, xmax * 1e6 + 2)
+    ax[0].set_aspect("equal")
+    ax[0].set_ylabel("y (um)")
+    ax[0].legend(fontsize=7, ncol=4, loc="upper right")
+    ax[0].set_title("the cell through the stenosis (flow to the right)", fontsize=9)
+    x = v["x"] * 1e6
+    ax[1].plot(x, v["vx"] * 1e3)
+    ax[1].set_ylabel("cell speed (mm/s)")
+    a = ax[1].twinx()
+    a.plot(x, v["gap"] * 1e6, ":", color="tab:red")
+    a.set_ylabel("gap at the cell (um)", color="tab:red")
+    ax[2].plot(x, v["deformation_index"])
+    ax[2].set_ylabel("deformation index")
+    ax[3].plot(x, v["E"] / v["E"][0])
+    ax[3].set_ylabel("energy / initial")
+    ax[3].set_xlabel("cell centroid x (um)")
+    for a in ax[1:]:
+        if throat is not None:
+            a.axvline(throat * 1e6, color="grey", ls="--", lw=0.8)
+    fig.tight_layout()
+    fig.savefig(out / "cell_vessel.png", dpi=130)
+    plt.close(fig)
+
+
+def phases(run, out):
+    frames = frames_of(run)
+    if not frames:
+        return
+    a = read_vtu(frames[0][1])
+    pts, phase = a["points"] * 1e6, a["phase"].astype(int)
+    lx, ly = np.ptp(pts[:, 0]), np.ptp(pts[:, 1])
+    fig, ax = plt.subplots(figsize=(12, 12 * ly / lx + 1.2))
+    ms = max(0.3, 0.8 * 72 * 12 * np.sqrt(lx * ly / len(pts)) / lx)
+    for ph, name, col in [(0, "plasma", "tab:blue"), (1, "cytoplasm", "tab:green"), (2, "membrane", "tab:red"),
+                          (3, "wall", "k")]:
+        m = phase == ph
+        if m.any():
+            ax.plot(pts[m, 0], pts[m, 1], ".", color=col, ms=ms, label=f"{name} ({m.sum()})")
+    ax.set_aspect("equal")
+    ax.legend(fontsize=7, loc="upper right", markerscale=3)
+    ax.set_title(f"particles by phase, t = {frames[0][0]:.3g} s", fontsize=9)
+    ax.set_xlabel("x (um)")
+    ax.set_ylabel("y (um)")
+    fig.tight_layout()
+    fig.savefig(out / "phases.png", dpi=130)
+    plt.close(fig)
+
+
 def read_case(run):
     text = (run / "config.resolved.toml").read_text()
     try:
@@ -174,7 +257,7 @@ def read_case(run):
         "length": cfg["domain"]["length"],
         "width": cfg["domain"]["width"],
         "poiseuille": cfg["drive"]["body_force"] != 0,
-        "shear": cfg["walls"]["top_velocity"] != cfg["walls"]["bottom_velocity"],
+        "shear": cfg.get("walls", {}).get("top_velocity", 0) != cfg.get("walls", {}).get("bottom_velocity", 0),
     }
 
 
@@ -191,6 +274,9 @@ def main(argv):
     outlines(run, cfg, mem, run)
     velocity(run, cfg, cell, t_vel, run)
     series(cell, cfg, summary, run)
+    if (run / "cell_vessel.csv").exists():
+        vessel(run, cfg, mem, summary, run)
+        phases(run, run)
 
 
 if __name__ == "__main__":

@@ -57,6 +57,7 @@ sim::Simulation makeProblem(const std::string& name, const std::string& casesDir
     if (name == "lammps-320k") return lammpsPoiseuille(400, 800);
     if (name == "shear") return std::move(*scenario::makeCellSimulation(casesDir + "/shear.toml"));
     if (name == "poiseuille-cell") return std::move(*scenario::makeCellSimulation(casesDir + "/poiseuille.toml"));
+    if (auto vessel = scenario::makeVesselProblem(name, casesDir)) return std::move(*vessel);  // stenosis, stenosis-flat
     throw UserError("bench: unknown problem '" + name +
                     "' (valid: lammps-5k, lammps-20k, lammps-80k, lammps-320k, shear, poiseuille-cell)");
 }

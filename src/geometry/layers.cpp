@@ -264,7 +264,11 @@ void relaxFluid(std::vector<Site>& fluid, const std::vector<Site>& walls, const 
     for (int a = -reach; a <= reach; ++a)
         for (int b = -reach; b <= reach; ++b) latticeConc += dx * dx * kernel(dx * std::hypot(Real(a), Real(b)));
     std::vector<char> movable(fluid.size());
-    for (std::size_t i = 0; i < fluid.size(); ++i) movable[i] = geometry.signedDistance(fluid[i].r) >= dx;
+    std::vector<Real> clear(fluid.size());  ///< a lower bound of each particle's distance to the walls
+    for (std::size_t i = 0; i < fluid.size(); ++i) {
+        clear[i] = geometry.signedDistance(fluid[i].r);
+        movable[i] = clear[i] >= dx;
+    }
     std::vector<Vec2> all(fluid.size() + walls.size());
     std::vector<Real> area(all.size());
     for (std::size_t k = 0; k < walls.size(); ++k) {
@@ -342,10 +346,15 @@ void relaxFluid(std::vector<Site>& fluid, const std::vector<Site>& walls, const 
             if (!movable[i]) continue;
             Vec2 r = fluid[i].r + shift[i];
             if (dom.periodic) r.x = dom.wrapX(r.x);
-            // Never closer to a wall than the first layer's half spacing beyond it.
-            if (geometry.signedDistance(r) < 0.75 * dx || r.y < dom.ylo || r.y > dom.yhi ||
-                (!dom.periodic && (r.x < dom.xlo || r.x > dom.xhi)))
-                continue;
+            if (r.y < dom.ylo || r.y > dom.yhi || (!dom.periodic && (r.x < dom.xlo || r.x > dom.xhi))) continue;
+            // Never closer to a wall than the first layer's half spacing beyond it (the distance
+            // is evaluated only when the bound from the moves so far does not settle it).
+            Real bound = clear[i] - norm(shift[i]);
+            if (bound < 0.75 * dx) {
+                bound = geometry.signedDistance(r);
+                if (bound < 0.75 * dx) continue;
+            }
+            clear[i] = bound;
             fluid[i].r = r;
         }
     }

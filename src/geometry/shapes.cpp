@@ -66,6 +66,13 @@ Real Stenosis::bump(Real x) const noexcept {
     return s_ * w_ / 2 * (1 + std::cos(2 * kPi * u / len_)) / 2;
 }
 
+Real Stenosis::bumpCurvature(Real x) const noexcept {
+    const Real u = minimumImage(x - cx_, period_);
+    if (!(std::fabs(u) < 0.5 * len_)) return 0.0;
+    const Real k = 2 * kPi / len_;
+    return -s_ * w_ / 4 * std::cos(k * u) * k * k;
+}
+
 Real Stenosis::bumpSlope(Real x) const noexcept {
     const Real u = minimumImage(x - cx_, period_);
     if (!(std::fabs(u) < 0.5 * len_)) return 0.0;
@@ -106,17 +113,24 @@ SurfacePoint Stenosis::nearestLower(Vec2 p) const {
         int second = first == 0 ? 1 : 0;
         for (int k = 0; k <= kSamples; ++k)
             if (k != first && std::abs(k - first) > 1 && d[k] < d[second]) second = k;
+        // Newton on D'(t) = 2 (t - x) + 2 (b - y) b' = 0 from each candidate, kept inside its
+        // bracket (a step leaving it, or D'' <= 0, bisects instead).
         Real bestD = kInf;
         for (const int c0 : {first, second}) {
             Real a = p.x - w + std::max(0, c0 - 1) * step, b = p.x - w + std::min(kSamples, c0 + 1) * step;
-            constexpr Real invPhi = 0.6180339887498949;  // (sqrt(5) - 1) / 2
-            Real c = b - invPhi * (b - a), e = a + invPhi * (b - a);
-            Real fc = D(c), fe = D(e);
-            for (int it = 0; it < 60 && b - a > 1e-15 * (std::fabs(p.x) + w); ++it) {
-                if (fc < fe) { b = e; e = c; fe = fc; c = b - invPhi * (b - a); fc = D(c); }
-                else { a = c; c = e; fc = fe; e = a + invPhi * (b - a); fe = D(e); }
+            Real u = p.x - w + c0 * step;
+            for (int it = 0; it < 40; ++it) {
+                const Real bu = bump(u), b1 = bumpSlope(u), b2 = bumpCurvature(u);
+                const Real g = (u - p.x) + (bu - p.y) * b1;        // D'/2
+                const Real h2 = 1 + b1 * b1 + (bu - p.y) * b2;     // D''/2
+                if (g > 0) b = u; else a = u;
+                Real next = h2 > 0 ? u - g / h2 : 0.5 * (a + b);
+                if (!(next > a && next < b)) next = 0.5 * (a + b);
+                const bool done = std::fabs(next - u) <= 1e-13 * (std::fabs(p.x) + w);
+                u = next;
+                if (done) break;
             }
-            Real cand = 0.5 * (a + b), dc = D(cand);
+            Real cand = u, dc = D(u);
             if (d[c0] < dc) { cand = p.x - w + c0 * step; dc = d[c0]; }
             if (dc < bestD) { bestD = dc; t = cand; }
         }

@@ -71,9 +71,10 @@ public:
     SurfacePoint nearest(Vec2 p) const override;
     Real signedDistance(Vec2 p) const override;
     Extent extent() const override;
-    /// b(x) and db/dx.
+    /// b(x), db/dx and d2b/dx2.
     Real bump(Real x) const noexcept;
     Real bumpSlope(Real x) const noexcept;
+    Real bumpCurvature(Real x) const noexcept;
     /// The gap between the walls at x: width - 2 b(x) (m).
     Real gap(Real x) const noexcept { return w_ - 2 * bump(x); }
     Real centreX() const noexcept { return cx_; }

@@ -173,51 +173,59 @@ SectionFlux::SectionFlux(const ChannelCase& c, const std::filesystem::path& dir,
         x_.push_back((k + 0.5) * c.spacing);
         gap_.push_back(walls.openHeight(x_.back(), tol));
     }
+    // The midpoint rule on the sections (the middles of the lattice's columns): the gap is
+    // smooth, the rule's error ~ (dx / L)^2 of the integral.
     lubrication_ = analysis::lubricationFlux([&](Real x) { return walls.openHeight(x, tol); }, 0.0, c.length, c.bodyForce,
-                                             c.viscosity / c.density, 8 * along);
-    sum_.assign(x_.size(), 0.0);
+                                             c.viscosity / c.density, along);
     if (!resume) return;
-    sum_ = checkpointArray(*resume, "flux.sum");
-    frames_ = checkpointArray(*resume, "flux.frames").at(0);
-    last_ = checkpointArray(*resume, "flux.last");
+    times_ = checkpointArray(*resume, "flux.times");
+    history_ = checkpointArray(*resume, "flux.history");
 }
 
 void SectionFlux::frame(const sim::Simulation& s) {
     const Real t = s.time();
     const auto f = analysis::sectionFlux(s.particles(), s.params().box, x_, c_.spacing);
-    last_ = f.flux;
     for (std::size_t k = 0; k < x_.size(); ++k) csv_.row({t, x_[k], f.flux[k], f.area[k], gap_[k]});
     csv_.flush();
-    // The second half of the run: the flow has settled (time.end is chosen for that).
-    if (t >= 0.5 * c_.endTime * (1 - 1e-9)) {
-        for (std::size_t k = 0; k < x_.size(); ++k) sum_[k] += last_[k];
-        frames_ += 1;
-    }
+    times_.push_back(t);
+    history_.insert(history_.end(), f.flux.begin(), f.flux.end());
 }
 
 void SectionFlux::save(io::Checkpoint& c) const {
-    c.extra["flux.sum"] = sum_;
-    c.extra["flux.frames"] = {frames_};
-    c.extra["flux.last"] = last_;
+    c.extra["flux.times"] = times_;
+    c.extra["flux.history"] = history_;
+}
+
+SectionFlux::Averages SectionFlux::averages() const {
+    // The second half of the run: the flow has settled (time.end is chosen for that).
+    Averages a;
+    a.mean.assign(x_.size(), 0.0);
+    const std::size_t n = x_.size();
+    const Real from = times_.empty() ? 0.0 : 0.5 * times_.back() * (1 - 1e-9);
+    for (std::size_t f = 0; f < times_.size(); ++f) {
+        if (times_[f] < from) continue;
+        for (std::size_t k = 0; k < n; ++k) a.mean[k] += history_[f * n + k];
+        ++a.frames;
+    }
+    const auto frames = static_cast<Real>(std::max<std::size_t>(a.frames, 1));
+    for (Real& q : a.mean) a.all += (q /= frames) / static_cast<Real>(n);
+    for (Real q : a.mean) a.spread = std::max(a.spread, std::fabs(q / a.all - 1));
+    if (!times_.empty()) {
+        Real lastMean = 0;
+        for (std::size_t k = 0; k < n; ++k) lastMean += history_[(times_.size() - 1) * n + k] / static_cast<Real>(n);
+        for (std::size_t k = 0; k < n; ++k)
+            a.spreadLast = std::max(a.spreadLast, std::fabs(history_[(times_.size() - 1) * n + k] / lastMean - 1));
+    }
+    return a;
 }
 
 void SectionFlux::summarise(const sim::Simulation&, io::Json& j) const {
-    std::vector<Real> mean(x_.size(), 0.0);
-    Real all = 0;
-    for (std::size_t k = 0; k < x_.size(); ++k) {
-        mean[k] = frames_ > 0 ? sum_[k] / frames_ : 0.0;
-        all += mean[k];
-    }
-    all /= static_cast<Real>(x_.size());
-    Real dev = 0, devLast = 0, lastMean = 0;
-    for (Real q : last_) lastMean += q / static_cast<Real>(last_.size());
-    for (std::size_t k = 0; k < x_.size(); ++k) {
-        dev = std::max(dev, std::fabs(mean[k] - all) / std::fabs(all));
-        if (!last_.empty()) devLast = std::max(devLast, std::fabs(last_[k] - lastMean) / std::fabs(lastMean));
-    }
+    const Averages a = averages();
+    const Real all = a.all, dev = a.spread, devLast = a.spreadLast;
+    const std::vector<Real>& mean = a.mean;
     const auto [gmin, gmax] = std::minmax_element(gap_.begin(), gap_.end());
     j.set("flux_sections", static_cast<long long>(x_.size()))
-        .set("flux_frames_averaged", static_cast<long long>(frames_))
+        .set("flux_frames_averaged", static_cast<long long>(a.frames))
         .set("flux_mean_m2_per_s", all)
         .set("flux_section_deviation", dev)
         .set("flux_section_deviation_last_frame", devLast)
@@ -229,8 +237,7 @@ void SectionFlux::summarise(const sim::Simulation&, io::Json& j) const {
 }
 
 std::string SectionFlux::headline() const {
-    Real all = 0;
-    for (Real s : sum_) all += frames_ > 0 ? s / frames_ / static_cast<Real>(sum_.size()) : 0.0;
+    const Real all = averages().all;
     char b[200];
     std::snprintf(b, sizeof b, "mean flux %.4g m^2/s, lubrication theory %.4g m^2/s (%+.2f %%)", all, lubrication_,
                   100 * (all / lubrication_ - 1));

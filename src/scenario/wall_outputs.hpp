@@ -63,7 +63,9 @@ private:
 
 /// The flux through the vertical cross-sections x_k = (k + 1/2) dx of a periodic vessel driven
 /// by a body force (analysis::sectionFlux) at every frame (flux.csv, with the gap there), its
-/// time average over the second half of the run per section, and the lubrication-theory flux.
+/// time average over the frames of the second half of the run per section (the history is kept,
+/// and checkpointed, so that a run extended to a later end averages its own second half), and
+/// the lubrication-theory flux.
 class SectionFlux final : public RunObserver {
 public:
     SectionFlux(const ChannelCase& c, const std::filesystem::path& dir, const io::Checkpoint* resume);
@@ -73,13 +75,20 @@ public:
     std::string headline() const override;
 
 private:
+    struct Averages {
+        std::vector<Real> mean;  ///< per section
+        Real all = 0;            ///< over the sections
+        Real spread = 0;         ///< max |mean_k / all - 1|
+        Real spreadLast = 0;     ///< the same at the last frame alone
+        std::size_t frames = 0;
+    };
+    Averages averages() const;
     const ChannelCase& c_;
     std::vector<Real> x_, gap_;
     Real lubrication_ = 0;
     io::CsvWriter csv_;
-    std::vector<Real> sum_;  ///< per section: the sum of Q over the averaged frames
-    Real frames_ = 0;        ///< frames in the average
-    std::vector<Real> last_;
+    std::vector<Real> times_;    ///< frame times
+    std::vector<Real> history_;  ///< Q of every section at every frame, frame after frame
 };
 
 }  // namespace rbcsph::scenario

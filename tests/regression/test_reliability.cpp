@@ -65,7 +65,8 @@ std::string slurp(const fs::path& p) {
 /// Every output that must not depend on interruption or threads: time series, cell data,
 /// outlines, the frame list and every frame.
 void expectSameOutputs(const fs::path& a, const fs::path& b) {
-    for (const char* f : {"series.csv", "cell.csv", "membrane.csv", "profiles.csv", "run.pvd"}) {
+    for (const char* f : {"series.csv", "cell.csv", "membrane.csv", "profiles.csv", "run.pvd", "walls.csv",
+                          "annulus_profiles.csv", "flux.csv", "cell_vessel.csv"}) {
         if (!fs::exists(a / f)) continue;
         EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs between " << a << " and " << b;
     }
@@ -276,4 +277,55 @@ TEST(Guards, FluidCrossingTheMembraneStopsWithExit3) {
     EXPECT_NE(msg.find("on the wrong side"), std::string::npos) << msg;
     EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu")) << "the last good frame stays on disk";
     EXPECT_NE(slurp(dir / "summary.json").find("unstable"), std::string::npos);
+}
+
+TEST(Restart, VesselRunsExtendedEqualTheLongerRuns) {
+    // Walls of any shape (issue 12): the observers' state (Taylor-Couette errors and its start-up
+    // reference, the flux averages, the cell's rows against the throat) is in the checkpoint.
+    struct Case {
+        const char* file;
+        const char* half;
+        const char* end;
+        std::vector<std::string> sets;
+    };
+    const std::vector<Case> cases{
+        {"taylor_couette.toml", "2e-6", "4e-6", {"--set", "output.interval=1e-6"}},
+        {"stenosis_flux.toml", "4e-6", "8e-6", {"--set", "output.interval=2e-6"}},
+        {"stenosis.toml", "2e-6", "4e-6", {"--set", "output.interval=1e-6", "--set", "output.cell_interval=5e-7"}},
+    };
+    for (const Case& c : cases) {
+        std::vector<std::string> common = c.sets;
+        for (const char* a : {"--set", "output.checkpoint_interval=1e-6", "--set", "output.frames=true", "--no-plots",
+                              "--threads", "1"})
+            common.emplace_back(a);
+        const fs::path longer = scratch(std::string("vlong_") + c.file), extended = scratch(std::string("vext_") + c.file);
+        ASSERT_EQ(run(with({"run", kCases + c.file, "--out", longer.string(), "--set", std::string("time.end=") + c.end}, common),
+                      longer.string() + ".log"),
+                  0)
+            << c.file;
+        ASSERT_EQ(run(with({"run", kCases + c.file, "--out", extended.string(), "--set", std::string("time.end=") + c.half}, common),
+                      extended.string() + ".log"),
+                  0)
+            << c.file;
+        ASSERT_EQ(run({"run", "--resume", extended.string(), "--set", std::string("time.end=") + c.end, "--no-plots",
+                       "--threads", "1"},
+                      extended.string() + ".r.log"),
+                  0)
+            << c.file;
+        expectSameOutputs(longer, extended);
+    }
+}
+
+TEST(Determinism, VesselOneAndTwoThreadsGiveBitIdenticalResults) {
+    // Taylor-Couette (2,400 particles, above kParallelMinParticles): the wall particles laid on
+    // circles and the fluid packed by the build, the same on any number of threads.
+    const std::vector<std::string> args{"--set", "time.end=2e-6", "--set", "output.interval=5e-7", "--no-plots"};
+    const fs::path one = scratch("vt1"), two = scratch("vt2");
+    ASSERT_EQ(run(with({"run", kCases + "taylor_couette.toml", "--out", one.string(), "--threads", "1"}, args),
+                  one.string() + ".log"),
+              0);
+    ASSERT_EQ(run(with({"run", kCases + "taylor_couette.toml", "--out", two.string(), "--threads", "2"}, args),
+                  two.string() + ".log"),
+              0);
+    expectSameOutputs(one, two);
 }

@@ -10,6 +10,7 @@
 #include "analysis/analytic.hpp"
 #include "analysis/cell_metrics.hpp"
 #include "analysis/profile.hpp"
+#include "geometry/walls.hpp"
 #include "io/config.hpp"
 #include "scenario/case.hpp"
 #include "scenario/scene.hpp"
@@ -153,4 +154,37 @@ TEST(CellCases, WithoutTheCellTheChannelFlowIsAnalytic) {
             EXPECT_LT(e.linf, tol) << name << " at t = " << t;
         }
     }
+}
+
+TEST(CellInStenosis, ShortRunEnteringTheThroatKeepsItsAreaAndNoLeak) {
+    // A shortened form of cases/stenosis.toml (the full 12 ms run, 35 min on one thread, is
+    // recorded in docs/validation.md 4.4: the cell passes the throat and its deformation index
+    // peaks there): the cell placed where the vessel narrows (centroid 12 um, the throat at
+    // 15 um, its front 1 um from the throat), 40 us. Its axis is the vessel's (the middle of the
+    // fluid across it, 5 um for this symmetric stenosis), it moves towards the throat, keeps its
+    // area within 1 % and no fluid crosses its membrane (issue 12).
+    const auto c = loadCell("stenosis.toml", {"membrane.centre_x=12e-6"});
+    ASSERT_TRUE(c.channel.vessel);
+    auto scene = scenario::buildScene(c);
+    ParticleSet particles = std::move(scene.particles);
+    auto sim = scenario::makeSimulation(scene, std::move(particles));
+    sim->initialise();
+    const geometry::Walls* walls = scene.walls.get();
+    analysis::CellTracker tracker(0, scene.cells.at(0).membraneCount, 0.5 * c.channel.width);
+    tracker.setAxis([walls](Vec2 p) {
+        const auto [a, b] = walls->openInterval(p, 1e-12);
+        return 0.5 * (a + b);
+    });
+    CellRun r;
+    const auto steps = std::llround(4e-5 / sim->dt());
+    for (long long k = 0; k <= steps; ++k) {
+        if (k > 0) sim->step();
+        if (k % (steps / 4) != 0) continue;
+        r.t.push_back(sim->time());
+        r.m.push_back(tracker.measure(sim->particles(), sim->params().box, sim->indexOfId()));
+        EXPECT_NEAR(tracker.lastAxisY(), 5e-6, 1e-9) << "the stenosis is symmetric about y = 5 um";
+    }
+    expectNoLeakAndAreaKept(r);
+    EXPECT_GT(r.m.back().centroid.x, r.m.front().centroid.x) << "downstream, into the throat";
+    EXPECT_GT(r.m.back().velocity.x, 0.0);
 }

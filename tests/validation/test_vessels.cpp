@@ -166,7 +166,7 @@ TEST(Stenosis, FluxEqualThroughEverySectionAndLubricationTheory) {
     for (Real q : mean) spread = std::max(spread, std::fabs(q / all - 1));
     const geometry::Walls& walls = *r.scene.walls;
     const Real lubrication = analysis::lubricationFlux([&](Real xx) { return walls.openHeight(xx, 1e-12); }, 0.0, c.length,
-                                                       c.bodyForce, c.viscosity / c.density, 8 * along);
+                                                       c.bodyForce, c.viscosity / c.density, along);
     std::printf("  flux %.5g m^2/s, spread between sections %.4f, lubrication %.5g (%+.4f)\n", all, spread, lubrication,
                 all / lubrication - 1);
     EXPECT_LT(spread, 0.01);
