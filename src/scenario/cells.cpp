@@ -306,14 +306,25 @@ CellObserver::CellObserver(const CellsSpec& spec, const ChannelCase& ch, const C
             return 0.5 * (a + b);
         });
         vesselCsv_.emplace(openRunCsv(dir / "cell_vessel.csv", kVesselColumns, resume));
-        // The throat: the narrowest section (the first, if several).
+        // The throat: the narrowest section (the first, if several), on a grid of dx/4, then
+        // by golden-section search between its neighbours.
         throatGap_ = std::numeric_limits<Real>::infinity();
         const auto along = static_cast<int>(std::lround(ch.length / ch.spacing));
+        const Real step = ch.spacing / 4;
         for (int k = 0; k < 4 * along; ++k) {
-            const Real x = (k + 0.5) * ch.spacing / 4;
+            const Real x = (k + 0.5) * step;
             const Real g = walls->openHeight(x, tol);
             if (g < throatGap_ - tol) { throatGap_ = g; throatX_ = x; }
         }
+        Real a = throatX_ - step, b = throatX_ + step;
+        constexpr Real invPhi = 0.6180339887498949;
+        for (int it = 0; it < 40; ++it) {
+            const Real c = b - invPhi * (b - a), d = a + invPhi * (b - a);
+            if (walls->openHeight(c, tol) < walls->openHeight(d, tol)) b = d;
+            else a = c;
+        }
+        const Real x = 0.5 * (a + b), g = walls->openHeight(x, tol);
+        if (g <= throatGap_) { throatGap_ = g; throatX_ = x; }
     }
     if (!resume) return;
     if (ch.vessel) {
