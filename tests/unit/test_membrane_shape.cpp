@@ -169,3 +169,19 @@ TEST(ShapeFile, RoundTripAndErrors) {
     EXPECT_EQ(loadShape(dir / "square.csv").size(), 4U);
     std::filesystem::remove_all(dir);
 }
+
+TEST(AlignShape, AnyMajorAxisAngle) {
+    // membrane.angle (issue 12): the rest shape rotated so that its major axis makes the given
+    // angle with +x, its centroid moved to the given centre; the orientations' angles (0 and
+    // pi/2) give the shapes of alignShape(ring, bool) bit for bit.
+    const auto ring = makeEvansFungSection(88);
+    for (const Real angle : {0.3, -1.2, 1.5}) {
+        const auto placed = alignShape(ring, angle, Vec2{5e-6, 6e-6});
+        const ShapeMetrics m = measureShape(placed);
+        EXPECT_NEAR(m.majorAxisAngle, angle, 1e-12) << angle;
+        EXPECT_NEAR(m.centroid.x, 5e-6, 1e-18);
+        EXPECT_NEAR(m.centroid.y, 6e-6, 1e-18);
+    }
+    EXPECT_EQ(alignShape(ring, std::numbers::pi / 2, Vec2{1e-6, 2e-6}), alignShape(ring, true, Vec2{1e-6, 2e-6}));
+    EXPECT_EQ(alignShape(ring, 0.0, Vec2{1e-6, 2e-6}), alignShape(ring, false, Vec2{1e-6, 2e-6}));
+}

@@ -63,6 +63,23 @@ AnnulusErrors taylorCouette(Real dx, bool outerSpins) {
         o.push_back("wall[1].angular_velocity=200");
     }
     CaseRun r("cases/taylor_couette.toml", o);
+    // Only wall particles within reach of the fluid were laid: each within 2h + dx/2 of a fluid
+    // particle (brute force).
+    {
+        const auto& ps = r.sim->particles();
+        const Real reach = 2 * r.sim->params().fluid.h + 0.5 * dx;
+        std::size_t far = 0, walls = 0;
+        for (std::size_t w = 0; w < ps.size(); ++w) {
+            if (ps.phaseOf(w) != Phase::Wall) continue;
+            ++walls;
+            bool near = false;
+            for (std::size_t f = 0; f < ps.size() && !near; ++f)
+                near = ps.phaseOf(f) != Phase::Wall && norm(ps.pos(w) - ps.pos(f)) <= reach;
+            far += !near;
+        }
+        EXPECT_GT(walls, 0u);
+        EXPECT_EQ(far, 0u) << "wall particles out of the fluid's reach";
+    }
     const auto a = scenario::annulus(*r.channel().bodies);
     if (!a) {
         ADD_FAILURE() << "cases/taylor_couette.toml: two concentric circles";
