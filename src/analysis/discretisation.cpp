@@ -19,6 +19,7 @@ constexpr auto kWallPhase = static_cast<std::int32_t>(Phase::Wall);
 struct Nearest {
     Real d2 = std::numeric_limits<Real>::infinity();  ///< squared distance (m^2); infinite: none
     bool wall = false;                                ///< the nearest one is a wall particle
+    Real fluidD2 = std::numeric_limits<Real>::infinity();  ///< the nearest non-wall particle's (m^2)
 };
 
 /// Point queries on a CellList (its cells are at least `cutoff` wide, so the 3 x 3 cells
@@ -58,6 +59,7 @@ public:
                     if (j == skip) continue;
                     const Real dx = px - (ps_.x[j] + shift), dy = py - ps_.y[j];
                     const Real d2 = dx * dx + dy * dy;
+                    if (ps_.phase[j] != kWallPhase && d2 < best.fluidD2) best.fluidD2 = d2;
                     // Ties go to the smaller index, so the answer does not depend on the visiting order.
                     if (d2 < best.d2 || (d2 == best.d2 && found && j < bestIndex)) {
                         best.d2 = d2;
@@ -102,14 +104,20 @@ Real largestEmptyDisc(const PointSearch& search, Real dx, Real tol) {
     const std::size_t none = std::numeric_limits<std::size_t>::max();
     Real best = 0;
     // d(p) for a point of the fluid region, or -1 outside it (nearest is a wall, or nothing
-    // within the cutoff, or outside a closed box).
-    auto value = [&](Real px, Real py, Real& d) {
+    // within the cutoff, or outside a closed box). `margin`: how much nearer p's nearest wall
+    // particle is than its nearest fluid particle (m; 0 when the nearest is fluid). Both
+    // distances have slope at most 1, so a square of circumradius r around p holds only points
+    // nearer a wall when margin > 2 r: nothing of the fluid region there (the solid inside a
+    // circle or beyond a closed box's walls, which would otherwise be split without end).
+    auto value = [&](Real px, Real py, Real& d, Real& margin) {
+        margin = 0;
         if (box.periodic) px = box.wrapX(px);
         else if (px < box.xlo || px > box.xhi) { d = -1; return false; }
         if (py < box.ylo || py > box.yhi) { d = -1; return false; }
         const Nearest n = search.nearest(px, py, none);
         if (!std::isfinite(n.d2)) { d = -1; return false; }
         d = std::sqrt(n.d2);
+        if (n.wall) margin = std::isfinite(n.fluidD2) ? std::sqrt(n.fluidD2) - d : std::numeric_limits<Real>::infinity();
         return !n.wall;
     };
     std::vector<Square> first;
@@ -117,12 +125,13 @@ Real largestEmptyDisc(const PointSearch& search, Real dx, Real tol) {
     for (long long b = 0; b < ny; ++b)
         for (long long a = 0; a < nx; ++a) {
             const Real px = box.xlo + static_cast<Real>(a) * g, py = box.ylo + static_cast<Real>(b) * g;
-            Real d = 0;
-            const bool fluid = value(px, py, d);
+            Real d = 0, margin = 0;
+            const bool fluid = value(px, py, d, margin);
             if (fluid) best = std::max(best, d);
             // A square around a point outside the region may still hold points of it (near the
             // fluid-wall bisector); its bound uses the distance to the nearest particle alone.
-            if (d >= 0) first.push_back({d + 0.5 * g * std::numbers::sqrt2, px, py, 0.5 * g});
+            const Real r = 0.5 * g * std::numbers::sqrt2;
+            if (d >= 0 && margin <= 2 * r) first.push_back({d + r, px, py, 0.5 * g});
         }
     std::priority_queue<Square> queue(std::less<Square>{}, std::move(first));
     while (!queue.empty()) {
@@ -132,10 +141,10 @@ Real largestEmptyDisc(const PointSearch& search, Real dx, Real tol) {
         const Real h = 0.5 * sq.half;
         for (int k = 0; k < 4; ++k) {
             const Real px = sq.x + (k & 1 ? h : -h), py = sq.y + (k & 2 ? h : -h);
-            Real d = 0;
-            const bool fluid = value(px, py, d);
+            Real d = 0, margin = 0;
+            const bool fluid = value(px, py, d, margin);
             if (fluid) best = std::max(best, d);
-            if (d >= 0) {
+            if (d >= 0 && margin <= 2 * h * std::numbers::sqrt2) {
                 const Real bound = d + h * std::numbers::sqrt2;
                 if (bound > best + tol) queue.push({bound, px, py, h});
             }

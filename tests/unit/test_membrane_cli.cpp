@@ -1,6 +1,7 @@
 // `rbcsph relax` end to end: bad input is exit code 2 with nothing written; a good case writes
 // the documented run directory and its shape can be loaded back.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("rbcsph_test_relax_" + name);
+    const fs::path d = fs::temp_directory_path() / ("rbcsph_test_relax_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(d);
     return d;
 }
@@ -40,7 +41,7 @@ std::string slurp(const fs::path& f) {
 }  // namespace
 
 TEST(RelaxCli, BadInputIsExitCodeTwoAndWritesNothing) {
-    const fs::path err = fs::temp_directory_path() / "rbcsph_test_relax_err.txt";
+    const fs::path err = fs::temp_directory_path() / ("rbcsph_test_relax_err_" + std::to_string(::getpid()) + ".txt");
     const struct {
         const char* set;
         const char* mentions;  // the message names the key
@@ -71,7 +72,7 @@ TEST(RelaxCli, BadInputIsExitCodeTwoAndWritesNothing) {
 
 TEST(RelaxCli, WritesTheRunDirectoryAndRefusesToOverwrite) {
     const fs::path out = scratch("ok");
-    const fs::path err = fs::temp_directory_path() / "rbcsph_test_relax_err2.txt";
+    const fs::path err = fs::temp_directory_path() / ("rbcsph_test_relax_err2_" + std::to_string(::getpid()) + ".txt");
     const std::string caseFile = std::string(RBCSPH_SOURCE_DIR) + "/cases/rbc_rest.toml";
     ASSERT_EQ(relax("'" + caseFile + "' --out '" + out.string() + "' --set output.plots=false", err), 0)
         << slurp(err);
@@ -96,7 +97,7 @@ TEST(RelaxCli, MakesFiguresWhenPythonAndMatplotlibAreThere) {
     if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
         GTEST_SKIP() << "/usr/bin/python3 with matplotlib not available";
     const fs::path out = scratch("fig");
-    const fs::path err = fs::temp_directory_path() / "rbcsph_test_relax_err3.txt";
+    const fs::path err = fs::temp_directory_path() / ("rbcsph_test_relax_err3_" + std::to_string(::getpid()) + ".txt");
     ASSERT_EQ(relax("--out '" + out.string() + "' --set relax.method=dynamics", err), 0) << slurp(err);
     EXPECT_TRUE(fs::exists(out / "shape.png"));
     EXPECT_TRUE(fs::exists(out / "energy.png"));
