@@ -1,6 +1,4 @@
 /// \file `rbcsph run`: one case, one output directory.
-#include <omp.h>
-
 #include <CLI/CLI.hpp>
 #include <memory>
 
@@ -42,21 +40,10 @@ void addRunCommand(CLI::App& app, Action& action) {
     cmd->add_flag("--no-plots", args->noPlots, "Skip the PNG figures");
     cmd->callback([args, &action] {
         action = [args] {
-            if (args->threads > 0) omp_set_num_threads(args->threads);
-            scenario::RunOptions o;
-            if (args->resume.empty() && (args->caseFile.empty() || args->out.empty()))
-                throw UserError("run: a case file and --out DIR are required (or --resume DIR)");
-            o.caseFile = args->caseFile;
-            o.out = args->resume.empty() ? args->out : args->resume;
-            o.resume = !args->resume.empty();
-            o.overrides = args->sets;
-            o.overwrite = args->overwrite;
-            o.threads = omp_get_max_threads();
-            o.commandLine = o.resume ? "rbcsph run --resume " + args->resume
-                                     : "rbcsph run " + args->caseFile + " --out " + args->out;
-            for (const auto& s : args->sets) o.commandLine += " --set " + s;
-            o.scriptsDir = RBCSPH_SCRIPTS_DIR;
-            o.plots = !args->noPlots;
+            const bool resume = !args->resume.empty();
+            scenario::RunOptions o =
+                scenario::runOptions(args->caseFile, resume ? args->resume : args->out, resume, args->sets,
+                                     args->overwrite, args->threads, !args->noPlots, RBCSPH_SCRIPTS_DIR);
             auto progress = std::make_shared<Progress>();
             o.progress = [progress](double f, double t) { progress->update(f, t); };
             return scenario::runCase(o);

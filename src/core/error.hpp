@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rbcsph {
 
@@ -32,9 +33,24 @@ public:
 };
 
 /// The simulation left its validity domain; the message names the check, step, time and particles.
+/// The guards also give the check, step and particle as fields (for the Python module's
+/// exception attributes); a message alone leaves them empty, -1 and -1.
 class InstabilityError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
+    InstabilityError(const std::string& message, std::string check, long long step, long long particle = -1)
+        : std::runtime_error(message), check_(std::move(check)), step_(step), particle_(particle) {}
+    /// The guard that tripped, e.g. "density outside its band" ("" if not given).
+    const std::string& check() const noexcept { return check_; }
+    /// The step at which it tripped (-1 if not given).
+    long long step() const noexcept { return step_; }
+    /// The stable id of the particle named in the message (-1 if none).
+    long long particle() const noexcept { return particle_; }
+
+private:
+    std::string check_;
+    long long step_ = -1;
+    long long particle_ = -1;
 };
 
 /// A broken invariant of the code (a bug).

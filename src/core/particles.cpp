@@ -52,7 +52,7 @@ template <class T>
 void applyOrder(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& tmp) {
     tmp.resize(v.size());
     for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = v[order[k]];
-    v.swap(tmp);
+    std::copy(tmp.begin(), tmp.end(), v.begin());
 }
 }  // namespace
 

@@ -93,7 +93,8 @@ struct ParticleSet {
     void reserve(std::size_t n);
     /// Append one particle (acceleration, rate and pressure start at zero).
     std::size_t add(const ParticleInit& pi);
-    /// Reorder all fields: new[k] = old[order[k]]. `order` must be a permutation.
+    /// Reorder all fields: new[k] = old[order[k]]. `order` must be a permutation. Each field
+    /// keeps its storage (pointers into it stay valid: the Python module's numpy views).
     void permute(const std::vector<std::uint32_t>& order);
     /// Number of particles of a phase.
     std::size_t count(Phase ph) const noexcept;

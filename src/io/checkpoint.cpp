@@ -89,6 +89,8 @@ void writeCheckpoint(const std::filesystem::path& file, const Checkpoint& c) {
     for (const auto& f : ParticleSet::idFields()) { w.str(std::string(f.name)); w.vec(c.particles.*f.member); }
     w.pod(static_cast<std::uint64_t>(c.extra.size()));
     for (const auto& [k, v] : c.extra) { w.str(k); w.vec(v); }
+    w.pod(static_cast<std::uint64_t>(c.text.size()));
+    for (const auto& [k, v] : c.text) { w.str(k); w.str(v); }
 
     std::string out(kMagic, sizeof kMagic);
     const std::uint32_t version = kCheckpointVersion;
@@ -121,9 +123,9 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
         throw UserError(name + ": not an rbcsph checkpoint (bad magic or too short)");
     std::uint32_t version;
     std::memcpy(&version, all.data() + sizeof kMagic, sizeof version);
-    if (version != kCheckpointVersion)
+    if (version < kCheckpointOldestVersion || version > kCheckpointVersion)
         throw UserError(name + ": checkpoint format version " + std::to_string(version) + ", this rbcsph reads " +
-                        std::to_string(kCheckpointVersion));
+                        std::to_string(kCheckpointOldestVersion) + " to " + std::to_string(kCheckpointVersion));
     std::uint64_t size;
     std::memcpy(&size, all.data() + sizeof kMagic + sizeof version, sizeof size);
     if (size != all.size() - head - sizeof(std::uint64_t))
@@ -150,6 +152,13 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
     for (std::uint64_t k = 0; k < ne; ++k) {
         std::string key = r.str();
         c.extra[key] = r.vec<Real>();
+    }
+    if (version >= 2) {
+        const auto nt = r.pod<std::uint64_t>();
+        for (std::uint64_t k = 0; k < nt; ++k) {
+            std::string key = r.str();
+            c.text[key] = r.str();
+        }
     }
     if (!r.done()) r.fail("trailing bytes");
     return c;

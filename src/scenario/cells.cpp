@@ -22,6 +22,7 @@ void readCellKeys(io::Config& cfg, const ChannelCase& ch, CellsSpec& c) {
     cell.cytoplasmDensity = cfg.real("cytoplasm.density", 1050.0, Bounds::positive());
     cell.cytoplasmViscosity = cfg.real("cytoplasm.viscosity", 1e-3, Bounds::positive());
     cell.preset = cfg.string("membrane.preset", "section-2.1", membrane::presetNames());
+    cell.stiffnessScale = cfg.real("membrane.stiffness_scale", 1.0, Bounds::positive());
     cell.particles = static_cast<int>(cfg.integer("membrane.particles", membrane::kPaperParticles, 3, 100000));
     cell.radius = cfg.real("membrane.radius", membrane::kPaperRadius, Bounds::positive());
     cell.areaFraction = cfg.real("membrane.area_fraction", membrane::kPaperAreaFraction, {0.0, 1.0, true, false});
@@ -45,8 +46,9 @@ void checkCellKeys(const io::Config& cfg, const ChannelCase& ch, CellsSpec& c) {
     for (CellSpec& cell : c.cells) {
         if (cell.shape != "relax" && !fs::exists(cell.shape))
             cfg.fail("membrane.shape", "expected \"relax\" or an existing shape.csv file");
-        cell.params = membrane::makeParams(membrane::presetByName(cell.preset), cell.particles, cell.radius,
-                                           cell.areaFraction);
+        membrane::Stiffness k = membrane::presetByName(cell.preset);
+        k = {k.kl * cell.stiffnessScale, k.kb * cell.stiffnessScale, k.ks * cell.stiffnessScale};
+        cell.params = membrane::makeParams(k, cell.particles, cell.radius, cell.areaFraction);
         // The cell must fit: its diameter at rest is about 2.7 R0 (7.6 um for R0 = 2.8 um).
         const Real extent = 2.0 * cell.radius * 1.4;
         if (cell.orientation == "across" && extent > ch.width)
@@ -293,11 +295,13 @@ void CellObserver::sample(const sim::Simulation& s) {
     if (m.wrongSide > 0)
         throw InstabilityError("guard 'fluid crossed the membrane' at step " + std::to_string(s.stepCount()) +
                                ", t = " + std::to_string(s.time()) + " s: " + std::to_string(m.wrongSide) +
-                               " fluid particles on the wrong side; reduce time.dt or raise membrane.repulsion");
+                               " fluid particles on the wrong side; reduce time.dt or raise membrane.repulsion",
+                               "fluid crossed the membrane", s.stepCount());
     if (const auto crossing = membrane::firstSelfIntersection(tracker_.ring()))
         throw InstabilityError("guard 'membrane self-intersection' at step " + std::to_string(s.stepCount()) +
                                ", t = " + std::to_string(s.time()) + " s: springs " + std::to_string(crossing->first) +
-                               " and " + std::to_string(crossing->second) + " (membrane particle ids) cross");
+                               " and " + std::to_string(crossing->second) + " (membrane particle ids) cross",
+                               "membrane self-intersection", s.stepCount());
 }
 
 void CellObserver::frame(const sim::Simulation& s) {

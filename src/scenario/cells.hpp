@@ -27,6 +27,7 @@ struct CellSpec {
     Real cytoplasmViscosity = 1e-3;  ///< Pa s (paper section 3.1)
     // [membrane]
     std::string preset = "section-2.1";
+    Real stiffnessScale = 1;         ///< membrane.stiffness_scale: Kl, Kb and Ks of the preset times this (1)
     int particles = 88;
     Real radius = 2.8e-6;            ///< m, initial circle (paper section 2.1)
     Real areaFraction = 0.55;        ///< se / (pi R0^2)

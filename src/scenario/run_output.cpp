@@ -1,5 +1,7 @@
 #include "scenario/run_output.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -62,6 +64,26 @@ const std::vector<Real>& checkpointArray(const io::Checkpoint& c, const std::str
     const auto it = c.extra.find(key);
     if (it == c.extra.end()) throw UserError("checkpoint: missing state '" + key + "' (written by another case kind?)");
     return it->second;
+}
+
+RunOptions runOptions(const std::string& caseFile, const std::string& out, bool resume,
+                      const std::vector<std::string>& overrides, bool overwrite, int threads, bool plots,
+                      const std::string& scriptsDir) {
+    if (!resume && (caseFile.empty() || out.empty()))
+        throw UserError("run: a case file and --out DIR are required (or --resume DIR)");
+    if (threads > 0) omp_set_num_threads(threads);
+    RunOptions o;
+    o.caseFile = caseFile;
+    o.out = out;
+    o.resume = resume;
+    o.overrides = overrides;
+    o.overwrite = overwrite;
+    o.threads = omp_get_max_threads();
+    o.commandLine = resume ? "rbcsph run --resume " + out : "rbcsph run " + caseFile + " --out " + out;
+    for (const auto& s : overrides) o.commandLine += " --set " + s;
+    o.scriptsDir = scriptsDir;
+    o.plots = plots;
+    return o;
 }
 
 io::Checkpoint loadRunCheckpoint(const fs::path& dir) {
@@ -185,7 +207,8 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
         io::writeCheckpoint(opt.out / "checkpoint.bin", c);
     };
 
-    StopSignals signals;
+    std::optional<StopSignals> signals;
+    if (opt.handleSignals) signals.emplace();
     const auto t0 = std::chrono::steady_clock::now();
     auto lastReport = t0;
     try {
@@ -204,7 +227,7 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
                 writeCheckpoint();
                 nextCkpt = schedule(loop.checkpointInterval, ckptNo, k);
             }
-            if (gStopRequested) {
+            if ((opt.handleSignals && gStopRequested) || (opt.stopRequested && opt.stopRequested())) {
                 writeCheckpoint();
                 throw Interrupted("interrupted at step " + std::to_string(k) + ", t = " + std::to_string(s.time()) +
                                   " s; checkpoint written, continue with: rbcsph run --resume " + opt.out.string());
@@ -227,18 +250,29 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void guardTimeStep(Real dt, Real limit, const std::string& which, bool check, RunOutput& out,
-                   const sim::Simulation& s) {
-    if (!(dt > limit * (1 + 1e-9))) return;
+std::string timeStepExcess(Real dt, Real limit, const std::string& which) {
+    if (!(dt > limit * (1 + 1e-9))) return "";
     char msg[256];
     std::snprintf(msg, sizeof msg, "time.dt = %.4g s exceeds the %s stability limit %.4g s", dt, which.c_str(), limit);
+    return msg;
+}
+
+InstabilityError timeStepGuardError(const std::string& excess) {
+    return InstabilityError(std::string("guard 'time step above its stability limit' at step 0, t = 0 s: ") + excess +
+                                "; use time.dt = \"auto\" or a smaller step",
+                            "time step above its stability limit", 0);
+}
+
+void guardTimeStep(Real dt, Real limit, const std::string& which, bool check, RunOutput& out,
+                   const sim::Simulation& s) {
+    const std::string msg = timeStepExcess(dt, limit, which);
+    if (msg.empty()) return;
     if (!check) {
-        std::fprintf(stderr, "rbcsph: warning: %s (time.check_stability = false)\n", msg);
+        std::fprintf(stderr, "rbcsph: warning: %s (time.check_stability = false)\n", msg.c_str());
         return;
     }
     out.frame(s);  // the last good state, for ParaView
-    throw InstabilityError(std::string("guard 'time step above its stability limit' at step 0, t = 0 s: ") + msg +
-                           "; use time.dt = \"auto\" or a smaller step");
+    throw timeStepGuardError(msg);
 }
 
 io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long steps) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/csv_writer.hpp"
@@ -31,7 +32,23 @@ struct RunOptions {
     bool plots = true;
     /// Called now and then with (fraction done, simulated time).
     std::function<void(double, double)> progress;
+    /// Install SIGINT/SIGTERM handlers for the time loop (the program). Off, the caller's
+    /// handlers stay (the Python interpreter's) and `stopRequested` says when to stop.
+    bool handleSignals = true;
+    /// Asked after every step if set: true stops the run as SIGINT does (checkpoint written,
+    /// Interrupted thrown). It should be cheap (the Python module looks at its signals every
+    /// few milliseconds).
+    std::function<bool()> stopRequested;
 };
+
+/// The options of `rbcsph run CASE --out DIR [--set k=v ...] [--overwrite] [--threads N]`, or of
+/// `rbcsph run --resume DIR [--set time.end=...]` (out = DIR, caseFile unused), for the program
+/// and the Python module alike: checks that a case and an output directory are given, sets the
+/// OpenMP thread count (threads > 0; 0 leaves it), and writes the command line for run.json.
+/// Throws UserError.
+RunOptions runOptions(const std::string& caseFile, const std::string& out, bool resume,
+                      const std::vector<std::string>& overrides, bool overwrite, int threads, bool plots,
+                      const std::string& scriptsDir);
 
 /// The checkpoint a resumed run starts from: DIR/checkpoint.bin, or DIR/checkpoint.bin.prev
 /// when the newest is unreadable (with a warning naming what was wrong). UserError if neither.
@@ -119,6 +136,12 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
 /// initial frame and throw InstabilityError (exit 3); with `check` false only warn.
 void guardTimeStep(Real dt, Real limit, const std::string& which, bool check, RunOutput& out,
                    const sim::Simulation& s);
+
+/// The time-step guard's finding: "" if dt is within `limit` (named `which`), else "time.dt =
+/// ... s exceeds the WHICH stability limit ... s". guardTimeStep and the Python module use it.
+std::string timeStepExcess(Real dt, Real limit, const std::string& which);
+/// The guard's error for that finding (check "time step above its stability limit", step 0).
+InstabilityError timeStepGuardError(const std::string& excess);
 
 /// Timing and throughput for summary.json: wall seconds, steps, particle-steps/s, per phase.
 io::Json timingJson(const sim::Simulation& s, double wallSeconds, long long steps);

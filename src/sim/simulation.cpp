@@ -272,7 +272,7 @@ void Simulation::checkGuards() const {
        << " (" << phaseName(ps_.phaseOf(i)) << ") at (" << ps_.x[i] << ", " << ps_.y[i] << ") m, v = ("
        << ps_.vx[i] << ", " << ps_.vy[i] << ") m/s, rho = " << ps_.rho[i]
        << " kg/m^3; reduce time.dt or check the case";
-    throw InstabilityError(os.str());
+    throw InstabilityError(os.str(), what, step_, ps_.id[i]);
 }
 
 }  // namespace rbcsph::sim
