@@ -20,6 +20,24 @@ option(RBCSPH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer
 option(RBCSPH_NATIVE "Optimise for the build machine (-march=native)" OFF)
 option(RBCSPH_BUILD_TESTS "Build the test suite" ON)
 option(RBCSPH_BUILD_BENCH "Build the benchmarks" ON)
+# The Python module (python/, docs/python.md): on by default when pybind11 is found. Debian's
+# pybind11-dev is built for Debian's python (/usr/bin/python3), not for another python3 that may
+# come first on PATH: that interpreter is found first (pybind11 then uses it). Off under the
+# sanitizers: an ASan-instrumented extension needs the sanitizer runtime preloaded into python.
+set(_rbcsph_python_default OFF)
+if(NOT RBCSPH_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+endif()
+if(pybind11_FOUND)
+  set(_rbcsph_python_default ON)
+endif()
+option(RBCSPH_BUILD_PYTHON "Build the Python module rbcsph (build/python)" ${_rbcsph_python_default})
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(fmt REQUIRED)
@@ -51,6 +69,9 @@ endif()
 if(RBCSPH_SANITIZE)
   string(APPEND RBCSPH_BUILD_FLAGS " -fsanitize=address,undefined")
 endif()
+if(RBCSPH_BUILD_PYTHON)
+  string(APPEND RBCSPH_BUILD_FLAGS " -fPIC -fno-semantic-interposition")
+endif()
 string(STRIP "${RBCSPH_BUILD_FLAGS}" RBCSPH_BUILD_FLAGS)
 add_custom_target(rbcsph_build_info
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/core/build_info.hpp
@@ -75,6 +96,13 @@ function(rbcsph_module name)
   endif()
 endfunction()
 
+if(RBCSPH_BUILD_PYTHON)
+  # The module links the same static libraries as the program, so they are position
+  # independent; -fno-semantic-interposition keeps GCC inlining and calling them directly as
+  # without -fPIC (nothing interposes a static library's functions).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+endif()
 add_subdirectory(src)
 file(GLOB RBCSPH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(rbcsph ${RBCSPH_APP_SOURCES})
@@ -90,4 +118,7 @@ if(RBCSPH_BUILD_TESTS)
 endif()
 if(RBCSPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(RBCSPH_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

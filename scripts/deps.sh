@@ -9,6 +9,7 @@ RBCSPH_PACKAGES=(
   libhwy-dev                                                    # Google Highway: one SIMD kernel source, every target
   libgtest-dev libbenchmark-dev                                 # tests and benchmarks
   python3-matplotlib python3-numpy python3-vtk9                 # figures; VTK reader for output tests
+  pybind11-dev python3-pybind11 python3-dev python3-pytest      # the Python module (python/) and its tests
 )
 # The test suite also fuzzes the case-file loader with clang's libFuzzer.
 if [ "${1:-}" = "--test" ]; then RBCSPH_PACKAGES+=(clang-14 libclang-rt-14-dev); fi
