@@ -21,10 +21,13 @@ add_dependencies(rbcsph_python rbcsph_build_info)
 # The type stubs beside the module (type hints and docstrings for editors and type checkers): a
 # folder rbcsph/ of .pyi files only, which `import rbcsph` passes over for the module itself.
 set(_stubs ${CMAKE_CURRENT_SOURCE_DIR}/rbcsph/__init__.pyi ${CMAKE_CURRENT_SOURCE_DIR}/rbcsph/membrane.pyi)
-add_custom_command(TARGET rbcsph_python POST_BUILD
+set(_stubs_built ${CMAKE_BINARY_DIR}/python/rbcsph/__init__.pyi ${CMAKE_BINARY_DIR}/python/rbcsph/membrane.pyi)
+add_custom_command(OUTPUT ${_stubs_built}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/python/rbcsph
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_stubs} ${CMAKE_BINARY_DIR}/python/rbcsph/
-  COMMENT "Python stubs rbcsph/*.pyi")
+  DEPENDS ${_stubs} COMMENT "Python stubs rbcsph/*.pyi")
+add_custom_target(rbcsph_python_stubs ALL DEPENDS ${_stubs_built})
+add_dependencies(rbcsph_python rbcsph_python_stubs)
 
 execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
   OUTPUT_VARIABLE _py_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)

@@ -128,7 +128,9 @@ class Simulation:
     def step(self, n: int = 1) -> None:
         """Advance n time steps. The GIL is released while stepping; Ctrl-C raises
         KeyboardInterrupt between two steps with the state intact. Raises InstabilityError when
-        a guard trips."""
+        a guard trips, RuntimeError if another thread is stepping this simulation. The cell
+        case's own guards (fluid on the wrong side, a self-crossing membrane) are run_case's, at
+        each sample: here, look at cells[k]["wrong_side"]."""
     def run(
         self,
         until: float,
