@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""Figures of a cell run (rbcsph run cases/poiseuille.toml or cases/shear.toml), like the paper's:
+"""Figures of a cell run (rbcsph run cases/poiseuille.toml or cases/shear.toml), like the paper's
+(with several cells the one-cell figures show cell 0, and cells.png shows them all, coloured
+by cell; suspension.png the rheology of suspension.csv):
 
   outlines.png   the membrane at the frame times (paper Fig. 5 for Poiseuille: the shape at
                  0, 2, ..., 10 ms side by side; Fig. 6 for shear: the tagged particle 0, the
@@ -179,9 +181,15 @@ def series(cell, cfg, summary, out):
     plt.close(fig)
 
 
-def vessel(run, cfg, mem, summary, out):
+def vessel_of(run, cfg, mem, summary):
+    """cell_vessel.png for cell 0 of cell_vessel.csv."""
+    vessel(run, cfg, mem, summary, run, select(read_csv(run / "cell_vessel.csv"), 0))
+
+
+def vessel(run, cfg, mem, summary, out, v=None):
     """The cell in a vessel of [[wall]] bodies: outlines as it passes, metrics against x."""
-    v = read_csv(run / "cell_vessel.csv")
+    if v is None:
+        v = read_csv(run / "cell_vessel.csv")
     L = cfg["length"]
     fig, ax = plt.subplots(4, 1, figsize=(10, 10), gridspec_kw={"height_ratios": [2.2, 1, 1, 1]}, sharex=True)
     w = read_csv(run / "walls.csv")
@@ -218,6 +226,67 @@ def vessel(run, cfg, mem, summary, out):
             a.axvline(throat * 1e6, color="grey", ls="--", lw=0.8)
     fig.tight_layout()
     fig.savefig(out / "cell_vessel.png", dpi=130)
+    plt.close(fig)
+
+
+def select(table, k):
+    """The rows of cell `k` of a table with a `cell` column (all rows if it has none)."""
+    if "cell" not in table:
+        return table
+    m = table["cell"] == k
+    return {n: v[m] for n, v in table.items()}
+
+
+def cells(run, cfg, mem, out):
+    """Several cells: every outline at the first and the last frame (and two between), each
+    cell in its own colour, its number at its centre; the walls drawn."""
+    ids = np.unique(mem["cell"]).astype(int)
+    times = np.unique(mem["time"])
+    pick = times[np.linspace(0, len(times) - 1, min(4, len(times))).round().astype(int)]
+    L, W = cfg["length"], cfg["width"]
+    fig, axes = plt.subplots(len(pick), 1, figsize=(10, 1.2 + len(pick) * 10 * W / L), squeeze=False)
+    colors = plt.cm.tab20(np.linspace(0, 1, max(len(ids), 2)))
+    for ax, t in zip(axes[:, 0], pick):
+        for k in ids:
+            m = (mem["time"] == t) & (mem["cell"] == k)
+            x, y = mem["x"][m], mem["y"][m]
+            shift = L * np.floor(x.mean() / L)  # the period the cell is in, wrapped back
+            xs = np.append(x, x[0]) - shift
+            ys = np.append(y, y[0])
+            for image in (-L, 0.0, L):  # a cell across the seam shows on both sides
+                ax.fill((xs + image) * 1e6, ys * 1e6, color=colors[k % len(colors)], alpha=0.6, lw=0)
+            ax.text((x.mean() - shift) * 1e6, y.mean() * 1e6, str(k), ha="center", va="center", fontsize=6)
+        draw_walls(ax, run, cfg)
+        ax.set_xlim(0, L * 1e6)
+        ax.set_ylim(-0.5, W * 1e6 + 0.5)
+        ax.set_aspect("equal")
+        ax.set_ylabel("y (um)")
+        ax.set_title(f"{len(ids)} cells, t = {t * 1e3:.3g} ms (coloured by cell)", fontsize=9)
+    axes[-1, 0].set_xlabel("x (um)")
+    fig.tight_layout()
+    fig.savefig(out / "cells.png", dpi=130)
+    plt.close(fig)
+
+
+def suspension(run, out):
+    """suspension.csv: the rheology of a suspension against time."""
+    s = read_csv(run / "suspension.csv")
+    t = s["time"] * 1e3
+    fig, ax = plt.subplots(1, 3, figsize=(12, 3.2))
+    ax[0].plot(t, s["relative_apparent_viscosity"])
+    ax[0].set_ylabel("mu_app / mu_plasma")
+    ax[1].plot(t, s["tube_hematocrit"], label="tube")
+    ax[1].plot(t, s["discharge_hematocrit"], label="discharge")
+    ax[1].legend(fontsize=7)
+    ax[1].set_ylabel("hematocrit")
+    ax[2].plot(t, s["cell_free_layer_bottom"] * 1e6, label="bottom")
+    ax[2].plot(t, s["cell_free_layer_top"] * 1e6, label="top")
+    ax[2].legend(fontsize=7)
+    ax[2].set_ylabel("cell-free layer (um)")
+    for a in ax:
+        a.set_xlabel("t (ms)")
+    fig.tight_layout()
+    fig.savefig(out / "suspension.png", dpi=130)
     plt.close(fig)
 
 
@@ -266,16 +335,24 @@ def main(argv):
         sys.exit(__doc__)
     run = Path(argv[1])
     cfg = read_case(run)
-    cell = read_csv(run / "cell.csv")
-    mem = read_csv(run / "membrane.csv")
+    all_cells = read_csv(run / "cell.csv")
+    all_mem = read_csv(run / "membrane.csv")
     summary = json.loads((run / "summary.json").read_text())
+    if "cell" in all_mem and len(np.unique(all_mem["cell"])) > 1:
+        cells(run, cfg, all_mem, run)
+        if (run / "suspension.csv").exists():
+            suspension(run, run)
+    # The one-cell figures show cell 0.
+    cell, mem = select(all_cells, 0), select(all_mem, 0)
+    if "cells" in summary:
+        summary = dict(summary, **summary["cells"][0])
     t_vel = float(argv[argv.index("--velocity-time") + 1]) if "--velocity-time" in argv else (
         3e-3 if cfg["shear"] else cell["time"][-1])
     outlines(run, cfg, mem, run)
     velocity(run, cfg, cell, t_vel, run)
     series(cell, cfg, summary, run)
     if (run / "cell_vessel.csv").exists():
-        vessel(run, cfg, mem, summary, run)
+        vessel(run, cfg, mem, summary, run) if "cell" not in all_mem else vessel_of(run, cfg, mem, summary)
         phases(run, run)
 
 

@@ -20,7 +20,7 @@ rbcsph_module(neighbor DEPS rbcsph_core rbcsph_simd)
 rbcsph_module(sph DEPS rbcsph_core rbcsph_simd rbcsph_neighbor)
 rbcsph_module(membrane DEPS rbcsph_core NLopt::nlopt)
 rbcsph_module(boundary DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_sph)
-rbcsph_module(coupling DEPS rbcsph_core rbcsph_membrane)
+rbcsph_module(coupling DEPS rbcsph_core rbcsph_membrane rbcsph_sph)
 rbcsph_module(integrate DEPS rbcsph_core rbcsph_simd)
 rbcsph_module(sim DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_sph rbcsph_boundary rbcsph_coupling
   rbcsph_integrate)

@@ -86,11 +86,15 @@ CellMetrics CellTracker::measure(const ParticleSet& ps, const Box& box, const st
         const Phase ph = ps.phaseOf(i);
         if (ph == Phase::Wall) continue;
         const Vec2 r{box.wrapDx(ps.x[i] - m.centroid.x), ps.y[i] - m.centroid.y};
-        if (ph == Phase::Plasma || ph == Phase::Cytoplasm) {
+        // Another cell's particles count only inside this membrane.
+        const bool own = cell_ < 0 || ps.cell[i] == cell_;
+        if (!own && norm2(r) > rmax2) continue;
+        if (ph == Phase::Plasma || ph == Phase::Cytoplasm || !own) {
             if (ph == Phase::Plasma && norm2(r) > rmax2) continue;
             const bool in = insidePolygon(ring, m.centroid + r);
-            if ((ph == Phase::Plasma && in) || (ph == Phase::Cytoplasm && !in)) ++m.wrongSide;
+            if ((ph == Phase::Plasma && in) || (ph == Phase::Cytoplasm && own && !in) || (!own && in)) ++m.wrongSide;
         }
+        if (!own) continue;
         const Vec2 v = ps.vel(i) - m.velocity;
         if (ph == Phase::Cytoplasm) { lc += ps.mass[i] * cross(r, v); ic += ps.mass[i] * norm2(r); }
         if (ph == Phase::Membrane) { lm += ps.mass[i] * cross(r, v); im += ps.mass[i] * norm2(r); }

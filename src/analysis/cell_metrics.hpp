@@ -30,7 +30,9 @@ struct CellMetrics {
     Real rearDepth = 0;        ///< along +x: x where the rear crosses the axis minus the rearmost x (m)
     Real frontDepth = 0;       ///< frontmost x minus x where the front crosses the axis (m)
     Real symmetryError = 0;    ///< mean distance of the mirrored outline (about y = axis) to the outline / length (1)
-    int wrongSide = 0;         ///< plasma particles inside + cytoplasm particles outside the membrane
+    /// Plasma particles inside + the cell's cytoplasm outside the membrane; with a cell index
+    /// (several cells) also other cells' cytoplasm and membrane particles inside it.
+    int wrongSide = 0;
     Real cytoplasmRotation = 0;  ///< sum m r x (v - V) / sum m r^2 over cytoplasm (rad/s), r from the centroid
     Real membraneRotation = 0;   ///< the same over membrane particles (rad/s)
 };
@@ -38,8 +40,10 @@ struct CellMetrics {
 class CellTracker {
 public:
     /// The cell's membrane: ids [firstId, firstId + n); axisY: the channel axis for the
-    /// parachute and symmetry measures (m).
-    CellTracker(std::int64_t firstId, std::size_t n, Real axisY) : firstId_(firstId), n_(n), axisY_(axisY) {}
+    /// parachute and symmetry measures (m); `cell`: the cell's index in ParticleSet::cell, or
+    /// -1 for a lone cell (every cytoplasm and membrane particle its own).
+    CellTracker(std::int64_t firstId, std::size_t n, Real axisY, std::int32_t cell = -1)
+        : firstId_(firstId), n_(n), axisY_(axisY), cell_(cell) {}
     /// The axis of a vessel whose walls are not a flat channel: axisAt(centroid) is the y of the
     /// axis at the cell (e.g. the middle of the fluid across the vertical line through it).
     void setAxis(std::function<Real(Vec2)> axisAt) { axisAt_ = std::move(axisAt); }
@@ -57,6 +61,7 @@ private:
     std::int64_t firstId_;
     std::size_t n_;
     Real axisY_;
+    std::int32_t cell_;
     std::function<Real(Vec2)> axisAt_;
     Real lastAxis_ = 0;
     std::vector<Vec2> ring_;

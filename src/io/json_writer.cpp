@@ -21,6 +21,11 @@ Json& Json::set(const std::string& key, Json object) {
     return *this;
 }
 
+Json& Json::set(const std::string& key, std::vector<Json> objects) {
+    items_.emplace_back(key, std::make_shared<std::vector<Json>>(std::move(objects)));
+    return *this;
+}
+
 namespace {
 std::string quote(const std::string& s) {
     std::string o = "\"";
@@ -58,6 +63,10 @@ std::string Json::dump(int indent) const {
         else if (auto* arr = std::get_if<std::vector<Real>>(&v)) {
             s += "[";
             for (std::size_t j = 0; j < arr->size(); ++j) s += (j ? ", " : "") + number((*arr)[j]);
+            s += "]";
+        } else if (auto* objs = std::get_if<std::shared_ptr<std::vector<Json>>>(&v)) {
+            s += "[";
+            for (std::size_t j = 0; j < (*objs)->size(); ++j) s += (j ? ", " : "") + (**objs)[j].dump(indent + 2);
             s += "]";
         } else s += std::get<std::shared_ptr<Json>>(v)->dump(indent + 2);
         s += (i + 1 < items_.size()) ? ",\n" : "\n";

@@ -23,6 +23,8 @@ public:
     Json& set(const std::string& key, const char* value) { return set(key, std::string(value)); }
     Json& set(const std::string& key, const std::vector<Real>& values);
     Json& set(const std::string& key, Json object);
+    /// An array of objects (e.g. one per cell).
+    Json& set(const std::string& key, std::vector<Json> objects);
     /// Serialise (pretty-printed, keys in insertion order). Non-finite numbers become null.
     std::string dump(int indent = 0) const;
     /// Write atomically (temporary file + rename).
@@ -30,7 +32,7 @@ public:
 
 private:
     using Value = std::variant<Real, long long, bool, std::string, std::vector<Real>,
-                               std::shared_ptr<Json>>;
+                               std::shared_ptr<Json>, std::shared_ptr<std::vector<Json>>>;
     std::vector<std::pair<std::string, Value>> items_;
 };
 

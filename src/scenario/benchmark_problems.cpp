@@ -38,6 +38,9 @@ std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path&
 std::unique_ptr<sim::Simulation> makeVesselProblem(const std::string& name, const std::filesystem::path& casesDir) {
     if (name == "stenosis") return makeCellSimulation(casesDir / "stenosis.toml");
     if (name == "stenosis-flat") return makeCellSimulation(casesDir / "stenosis.toml", {"wall[0].severity=0"});
+    // Many cells (issue 13): the suspension (15 cells, Ht 0.25) and two cells in shear.
+    if (name == "suspension") return makeCellSimulation(casesDir / "suspension.toml");
+    if (name == "two-cells-shear") return makeCellSimulation(casesDir / "two_cells_shear.toml");
     return nullptr;
 }
 

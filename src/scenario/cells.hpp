@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/cell_metrics.hpp"
+#include "coupling/membrane_contact.hpp"
 #include "coupling/membrane_force.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
@@ -37,23 +38,50 @@ struct CellSpec {
     std::string orientation = "across";  ///< major axis "across" the channel (y) or "along" it (x); "" when given by angle
     Real angle = 1.5707963267948966; ///< membrane.angle: the rest shape's major axis from +x (rad); from orientation by default
     Real centreX = 0, centreY = 0;   ///< m (defaults: middle of the channel)
-    membrane::MembraneParams params{};
+    Real stiffnessScale = 1;         ///< cell[k].stiffness_scale: multiplies Kl, Kb and Ks (1)
+    /// Where the cell was given, for messages: "membrane" (the one cell of [membrane]) or
+    /// "cell[k]" (a [[cell]] table).
+    std::string key = "membrane";
+    std::string shapeKey = "membrane.shape";  ///< the key that named `shape`
+    membrane::MembraneParams params{};      ///< the preset's constants times stiffnessScale
+    membrane::MembraneParams restParams{};  ///< the preset's constants (the rest shape's relaxation)
+};
+
+/// A population of cells ([cells]): as many cells of the [membrane] model as enclose
+/// `hematocrit` of the fluid's area (2D), placed at random without overlap and clear of the
+/// walls (random sequential placement, reproducible for a seed), a fraction of them stiffer.
+struct PopulationSpec {
+    Real hematocrit = 0;      ///< cells.hematocrit: enclosed area / fluid area (1)
+    std::uint64_t seed = 1;   ///< cells.seed
+    Real stiffFraction = 0;   ///< cells.stiff_fraction: of the cells (rounded to a whole number)
+    Real stiffScale = 10;     ///< cells.stiff_scale: their stiffness_scale (Hosseini & Feng 2009: ~10)
+    int attempts = 20000;     ///< cells.attempts: random tries per cell before giving up
 };
 
 /// The cells of a case and what they share: the clearance around membranes, the fluid-membrane
 /// repulsion, the driven phases and the sampling interval of cell.csv.
 struct CellsSpec {
-    std::vector<CellSpec> cells;
+    std::vector<CellSpec> cells;     ///< given, or placed from `population` by buildScene
+    std::optional<PopulationSpec> population;
     Real clearanceOverDx = 0.75;     ///< lattice sites closer than this to a membrane are left empty
     Real repulsionStrength = 0;      ///< D (m^2/s^2) of Monaghan 1994; "auto" = c^2
     bool repulsionAuto = true;
     Real repulsionCutoffOverDx = 0.75;
+    /// Contact between cells (membrane particles of different cells, Monaghan 1994):
+    /// membrane.contact_repulsion D (m^2/s^2; "auto" = c^2) within contact_cutoff_over_dx dx.
+    Real contactStrength = 0;
+    bool contactAuto = true;
+    Real contactCutoffOverDx = 1.0;
     std::vector<std::string> drivenPhases{"plasma"};  ///< drive.phases
     Real cellInterval = 0;           ///< output.cell_interval: s between rows of cell.csv
 };
 
-/// Read the cells' keys ([membrane], [cytoplasm], drive.phases, output.cell_interval) after the
-/// channel's own (`ch`) and before unknown keys are rejected. Throws UserError.
+/// Read the cells' keys ([membrane], [cytoplasm], [[cell]], drive.phases, output.cell_interval)
+/// after the channel's own (`ch`) and before unknown keys are rejected. Without [[cell]] tables
+/// the one cell is placed by membrane.centre_x, centre_y and orientation (or angle); each
+/// [[cell]] table places one cell (centre, angle) and may change its preset, stiffness_scale,
+/// shape, cytoplasm_density and cytoplasm_viscosity ([membrane] and [cytoplasm] give the
+/// rest). Throws UserError.
 void readCellKeys(io::Config& cfg, const ChannelCase& ch, CellsSpec& c);
 /// Cross-key checks of the cells (after cfg.finish()). Throws UserError.
 void checkCellKeys(const io::Config& cfg, const ChannelCase& ch, CellsSpec& c);
@@ -99,36 +127,61 @@ Real maxRingCurvature(const std::vector<Vec2>& ring);
 std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, CellSoundSpeed& sound,
                                  ParticleSet& particles, sim::SimulationParams& params, std::size_t& removed);
 
+/// The cells of a [cells] population (c.population set; c.cells holds the one [membrane]
+/// model): enough cells for the hematocrit of the fluid's area (`fluidArea`, m^2), each placed
+/// at a random centre and angle where its membrane stays a spacing clear of the walls and of
+/// the cells before it (random sequential placement; the random numbers from a 64-bit
+/// Mersenne twister seeded by cells.seed, turned into doubles by its top 53 bits, the same on
+/// every platform); the first round(stiff_fraction n) of them get stiff_scale. UserError
+/// (naming the hematocrit reached) if a cell finds no place in cells.attempts tries.
+std::vector<CellSpec> populateCells(const CellsSpec& c, const ChannelCase& ch, const Box& box, Real fluidArea,
+                                    Real& reached);
+
 /// The membrane force terms of the cells (one per cell), for a Simulation.
 std::vector<std::unique_ptr<coupling::MembraneForce>> makeMembraneForces(const std::vector<CellPart>& cells);
+/// The contact between the cells' membranes (none for fewer than two cells).
+std::unique_ptr<coupling::MembraneContact> makeContact(const std::vector<CellPart>& cells,
+                                                       const sph::RepulsionMonaghan1994& law);
 
-/// The cell's outputs during a run: a row of cell.csv per sample (its metrics, energies and the
-/// plasma speeds), its outline in membrane.csv per frame, its guards (fluid on the wrong side,
-/// a self-crossing membrane: InstabilityError, exit 3), and its headline metrics in summary.json.
+/// The cells' outputs during a run: a row of cell.csv per cell per sample (its `cell` index,
+/// metrics, energies and the plasma speeds), each outline in membrane.csv per frame, the guards
+/// of each cell (fluid or another cell on the wrong side of its membrane, a self-crossing
+/// membrane, two membranes crossing: InstabilityError naming the cells, exit 3), and
+/// summary.json: the population's metrics at the top level (means over the cells; maxima for
+/// `max_*`, sums for counts: a lone cell's own values) and each cell's under `cells`.
 class CellObserver final : public RunObserver {
 public:
-    CellObserver(const CellsSpec& spec, const ChannelCase& ch, const CellPart& cell,
-                 coupling::MembraneForce& force, const std::filesystem::path& dir, const io::Checkpoint* resume);
+    CellObserver(const CellsSpec& spec, const ChannelCase& ch, const std::vector<CellPart>& cells,
+                 std::vector<coupling::MembraneForce*> forces, const std::filesystem::path& dir,
+                 const io::Checkpoint* resume);
     void sample(const sim::Simulation& s) override;
     void frame(const sim::Simulation& s) override;
     void save(io::Checkpoint& c) const override;
     void summarise(const sim::Simulation& s, io::Json& j) const override;
 
 private:
+    /// One cell's summary keys (name, value, whether an integer).
+    struct Item {
+        std::string key;
+        Real value;
+        bool integer;
+    };
+    std::vector<Item> summaryOf(std::size_t k) const;
+
     const CellsSpec& spec_;
     const ChannelCase& channel_;
-    const CellPart& cell_;
-    coupling::MembraneForce& force_;  ///< its clamp count is restored on resume
+    const std::vector<CellPart>& cells_;
+    std::vector<coupling::MembraneForce*> forces_;  ///< their clamp counts are restored on resume
     io::CsvWriter cellCsv_, outline_;
-    /// In a vessel of [[wall]] bodies: cell_vessel.csv (the cell against x: its front and rear,
-    /// the gap and axis there) and the throat (the narrowest section) it passes.
+    /// In a vessel of [[wall]] bodies: cell_vessel.csv (each cell against x: its front and rear,
+    /// the gap and axis there) and the throat (the narrowest section) they pass.
     std::optional<io::CsvWriter> vesselCsv_;
-    std::vector<std::vector<Real>> vesselRows_;
+    std::vector<std::vector<std::vector<Real>>> vesselRows_;  ///< per cell
     Real throatX_ = 0, throatGap_ = 0;
-    analysis::CellTracker tracker_;
-    /// Every row of cell.csv, kept for the summary (and in checkpoints, so that a resumed run's
-    /// summary is the uninterrupted run's).
-    std::vector<std::vector<Real>> rows_;
+    std::vector<analysis::CellTracker> trackers_;
+    /// Every row of cell.csv, per cell, kept for the summary (and in checkpoints, so that a
+    /// resumed run's summary is the uninterrupted run's).
+    std::vector<std::vector<std::vector<Real>>> rows_;
 };
 
 }  // namespace rbcsph::scenario

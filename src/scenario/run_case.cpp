@@ -84,6 +84,11 @@ int runCase(const RunOptions& opt) {
             .set("flow_stress_Pa", scene.cellSound.flowStress)
             .set("cell_half_length_m", scene.cells.front().halfLength)
             .set("membrane_max_curvature_per_m", scene.cells.front().maxCurvature);
+    if (spec.cells && spec.cells->population)
+        summary.set("hematocrit_target", spec.cells->population->hematocrit)
+            .set("hematocrit_reached", scene.hematocrit)
+            .set("fluid_area_m2", scene.fluidArea)
+            .set("seed", static_cast<long long>(spec.cells->population->seed));
     for (const auto& o : observers) o->summarise(s, summary);
     summary.set("regularisation", spec.channel.regularisation)
         .set("shifts_capped", s.shiftsCapped())

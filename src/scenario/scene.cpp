@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "scenario/suspension.hpp"
 #include "scenario/wall_outputs.hpp"
 
 namespace rbcsph::scenario {
@@ -51,8 +52,17 @@ Scene buildScene(const CaseSpec& spec) {
     const ChannelCase& ch = spec.channel;
     s.cellSound.value = s.soundSpeed;
     s.cellSound.automatic = s.soundSpeedAuto;
-    s.cells = placeCells(*spec.cells, ch, s.cellSound, s.particles, s.params, s.removed);
+    if (spec.cells->population) {
+        // The fluid's area: its lattice sites before the cells (dx^2 each).
+        std::size_t sites = 0;
+        for (std::size_t i = 0; i < s.particles.size(); ++i) sites += s.particles.phaseOf(i) != Phase::Wall;
+        s.fluidArea = static_cast<Real>(sites) * ch.spacing * ch.spacing;
+        s.spec.cells->cells = populateCells(*spec.cells, ch, s.params.box, s.fluidArea, s.hematocrit);
+    }
+    s.cells = placeCells(*s.spec.cells, ch, s.cellSound, s.particles, s.params, s.removed);
     s.soundSpeed = s.cellSound.value;
+    const CellsSpec& cs = *s.spec.cells;
+    s.contact = {cs.contactAuto ? s.soundSpeed * s.soundSpeed : cs.contactStrength, cs.contactCutoffOverDx * ch.spacing};
     // Time step: the viscous limit of the most diffusive material, and the membrane springs'.
     Real nuMax = 0;
     for (std::size_t i = 0; i < s.particles.size(); ++i)
@@ -80,6 +90,7 @@ std::unique_ptr<sim::Simulation> makeSimulation(const Scene& scene, ParticleSet 
         if (membranes) membranes->push_back(term.get());
         sim->addForceTerm(std::move(term));
     }
+    if (auto contact = makeContact(scene.cells, scene.contact)) sim->addForceTerm(std::move(contact));
     return sim;
 }
 
@@ -105,10 +116,13 @@ std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
             return obs;
         }
     }
-    // cell.csv and membrane.csv hold one cell (a case has one [membrane]).
-    RBCSPH_CHECK_EQ(scene.cells.size(), std::size_t{1});
     RBCSPH_CHECK_EQ(membranes.size(), scene.cells.size());
-    obs.push_back(std::make_unique<CellObserver>(*scene.spec.cells, ch, scene.cells[0], *membranes[0], dir, resume));
+    obs.push_back(std::make_unique<CellObserver>(*scene.spec.cells, ch, scene.cells, membranes, dir, resume));
+    // A suspension in a periodic flat channel under a body force: its rheology.
+    if (ch.periodic && ch.bodyForce != 0 && scene.cells.size() > 1) {
+        const std::optional<FlatChannel> f = scene.walls ? flatChannel(*scene.walls, ch.spacing) : plateChannel(ch);
+        if (f) obs.push_back(std::make_unique<SuspensionObserver>(ch, *f, scene.cells, dir, resume));
+    }
     return obs;
 }
 

@@ -34,6 +34,9 @@ struct Scene {
     integrate::TimeStepLimits limits;  ///< the fluid's limits (the membranes': CellPart)
     std::string dtChoice;         ///< how dt was chosen
     std::size_t removed = 0;      ///< lattice sites cleared around membranes
+    Real fluidArea = 0;           ///< a [cells] population: the fluid's area before the cells (m^2)
+    Real hematocrit = 0;          ///< and the hematocrit its cells reached (1)
+    sph::RepulsionMonaghan1994 contact{};  ///< between membranes of different cells (two cells or more)
     std::array<std::size_t, kPhaseCount> counts{};  ///< particles of each phase as built
 
     /// The smallest stability limit of the step (s): the fluid's, and the membranes'.

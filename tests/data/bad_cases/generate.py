@@ -123,6 +123,12 @@ def walls(*tables, base=WALLS.split("\n[[wall]]")[0] + "\n"):
     return base + "".join("\n[[wall]]\n" + t.strip() + "\n" for t in tables)
 
 
+def cells(*tables):
+    """The cell-in-a-stenosis base with these [[cell]] tables in place of membrane's placement."""
+    base = drop("orientation =", drop("centre_x = 6", drop("centre_y =", CELL)))
+    return base + "".join("\n[[cell]]\n" + t.strip() + "\n" for t in tables)
+
+
 PLATES = ('shape = "plate"\ny = 0.0\nsolid = "below"', 'shape = "plate"\ny = 1.0e-3\nsolid = "above"')
 
 # Outline files the polygon cases name (relative to the case file).
@@ -311,6 +317,30 @@ CASES = [
      "a cell centred inside the stenosed wall"),
     ("cell_angle_contradicts_orientation", add("membrane", "angle = 0.5", CELL), "membrane.angle",
      "an angle that is not the orientation's"),
+    ("cells_overlap", cells("centre = [6.0e-6, 5.0e-6]\nangle = 0.0", "centre = [9.0e-6, 5.5e-6]\nangle = 0.0"),
+     "overlaps cell[0]", "two given cells 3 um apart (each 7.6 um long)"),
+    ("cells_overlap_across_seam", cells("centre = [1.0e-6, 5.0e-6]\nangle = 0.0", "centre = [29.0e-6, 5.0e-6]\nangle = 0.0"),
+     "overlaps cell[0]", "two given cells overlapping across the periodic seam"),
+    ("cell_outside_box", cells("centre = [6.0e-6, 12.0e-6]\nangle = 0.0"), "cell[0].centre", "a centre above the box"),
+    ("cell_table_inside_wall", cells("centre = [6.0e-6, 5.0e-6]\nangle = 0.0", "centre = [15.0e-6, 1.0e-6]\nangle = 0.0"),
+     "lies inside a wall", "the second cell centred inside the stenosed wall"),
+    ("cell_table_overlaps_wall", cells("centre = [15.0e-6, 5.0e-6]\nangle = 1.5707963"), "overlaps a wall",
+     "a cell standing across the throat"),
+    ("cell_stiffness_zero", cells("centre = [6.0e-6, 5.0e-6]\nstiffness_scale = 0.0"), "cell[0].stiffness_scale",
+     "stiffness_scale 0"),
+    ("cell_stiffness_negative", cells("centre = [6.0e-6, 5.0e-6]\nstiffness_scale = -2.0"), "cell[0].stiffness_scale",
+     "a negative stiffness_scale"),
+    ("cell_missing_centre", cells("angle = 0.0"), "cell[0].centre", "a [[cell]] table without its centre"),
+    ("cell_table_and_membrane_centre", add("membrane", "centre_x = 6.0e-6", cells("centre = [6.0e-6, 5.0e-6]")),
+     "membrane.centre_x", "[[cell]] tables beside membrane.centre_x"),
+    ("cells_hematocrit_unreachable", drop("orientation =", drop("centre_x = 6", drop("centre_y =", CELL))) +
+     "\n[cells]\nhematocrit = 0.8\nattempts = 200\n", "reached", "a hematocrit of 0.8 that random placement cannot reach"),
+    ("cells_population_and_tables", cells("centre = [6.0e-6, 5.0e-6]") + "\n[cells]\nhematocrit = 0.1\n",
+     "cells.hematocrit", "[[cell]] tables beside a [cells] population"),
+    ("cells_hematocrit_zero", drop("orientation =", drop("centre_x = 6", drop("centre_y =", CELL))) +
+     "\n[cells]\nhematocrit = 0.0\n", "cells.hematocrit", "hematocrit 0"),
+    ("cell_unknown_key", cells("centre = [6.0e-6, 5.0e-6]\nstifness_scale = 2.0"), "cell[0].stifness_scale",
+     "a misspelt [[cell]] key"),
 ]
 
 
