@@ -281,3 +281,61 @@ TEST(ManyCells, TwoCellsOnePeriodApartFollowTheOneCellCase) {
                     ref[0].deformationIndex, got[c].inclination, ref[0].inclination);
     }
 }
+
+namespace {
+/// Two cells side by side on the axis of a channel at rest, 0.6 um (3 dx) apart, thrown at each
+/// other at +-u (their membranes and cytoplasm); the smallest distance between membrane
+/// particles of different cells over `steps` steps, and the largest wrong-side count.
+std::pair<Real, int> throwTogether(const std::string& contact, Real u, int steps) {
+    std::string text = slurp(kCases + "two_cells_shear.toml");
+    for (const char* from : {"centre = [7.0e-6, 6.3e-6]", "centre = [17.0e-6, 3.7e-6]"}) {
+        const auto at = text.find(from);
+        text.replace(at, std::string(from).size(),
+                     from[10] == '7' ? "centre = [8.0e-6, 5.0e-6]" : "centre = [15.82e-6, 5.0e-6]");
+    }
+    const auto spec = scenario::Case::fromString(text, "two_cells_thrown.toml",
+                                                 {"membrane.contact_repulsion=" + contact, "fluid.sound_speed=2.0", "walls.top_velocity=0",
+                                                  "walls.bottom_velocity=0"}).spec();
+    auto scene = scenario::buildScene(spec);
+    for (std::size_t i = 0; i < scene.particles.size(); ++i)
+        if (scene.particles.cell[i] >= 0) scene.particles.vx[i] = scene.particles.cell[i] == 0 ? u : -u;
+    const auto cells = scene.cells;
+    auto sim = scenario::makeSimulation(scene, std::move(scene.particles));
+    sim->initialise();
+    Real closest = 1;
+    int wrong = 0;
+    std::vector<analysis::CellTracker> trackers;
+    for (std::size_t c = 0; c < 2; ++c)
+        trackers.emplace_back(cells[c].firstId, cells[c].membraneCount, 5e-6, static_cast<std::int32_t>(c));
+    for (int k = 1; k <= steps; ++k) {
+        sim->step();
+        if (k % 20) continue;
+        const auto& ps = sim->particles();
+        const auto& idx = sim->indexOfId();
+        for (std::size_t a = 0; a < cells[0].membraneCount; ++a)
+            for (std::size_t b = 0; b < cells[1].membraneCount; ++b) {
+                const auto i = idx[a], j = idx[static_cast<std::size_t>(cells[1].firstId) + b];
+                closest = std::min(closest, std::hypot(sim->params().box.wrapDx(ps.x[i] - ps.x[j]), ps.y[i] - ps.y[j]));
+            }
+        for (auto& t : trackers) wrong = std::max(wrong, t.measure(ps, sim->params().box, idx).wrongSide);
+    }
+    return {closest, wrong};
+}
+}  // namespace
+
+TEST(ManyCells, TwoCellsThrownAtEachOtherInPlasmaDoNotCross) {
+    // Rim to rim 0.22 um (1.1 dx: the clearance leaves no plasma site between them), thrown at
+    // each other at 2 x 0.2 m/s (100x the cases' speeds; c = 2 m/s), 900 steps (7.8 us). The
+    // membranes do not cross and nothing gets inside either cell. Measured: the closest
+    // membrane particles of the two cells stay 1.036 dx apart, with the contact term and
+    // without it (D = 0) alike: the SPH pressure between membrane particles holds them at about
+    // a spacing, and the contact (r0 = dx) is the backstop that the ring test
+    // (MembraneContact.TwoRingsDrivenIntoEachOtherDoNotCross) shows acting alone.
+    for (const char* contact : {"auto", "0"}) {
+        const auto [closest, wrong] = throwTogether(contact, 0.2, 900);
+        std::printf("contact_repulsion %s: closest membrane-membrane distance %.3f dx, wrong side %d\n", contact,
+                    closest / 0.2e-6, wrong);
+        EXPECT_EQ(wrong, 0) << contact;
+        EXPECT_GT(closest, 0.5 * 0.2e-6) << contact;
+    }
+}
