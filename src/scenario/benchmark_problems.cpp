@@ -41,6 +41,9 @@ std::unique_ptr<sim::Simulation> makeVesselProblem(const std::string& name, cons
     // Many cells (issue 13): the suspension (15 cells, Ht 0.25) and two cells in shear.
     if (name == "suspension") return makeCellSimulation(casesDir / "suspension.toml");
     if (name == "two-cells-shear") return makeCellSimulation(casesDir / "two_cells_shear.toml");
+    // The same channel and lattice with one cell (round(0.017 x 800 / 13.55) = 1): the same
+    // number of particles, to compare the cost of many cells at equal N.
+    if (name == "suspension-one-cell") return makeCellSimulation(casesDir / "suspension.toml", {"cells.hematocrit=0.017"});
     return nullptr;
 }
 

@@ -26,7 +26,8 @@ std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path&
 ///   stenosis-flat: the same case with wall[0].severity = 0, the flat channel of the same width,
 ///     length and resolution.
 ///   suspension, two-cells-shear: cases/suspension.toml (15 cells at Ht 0.25) and
-///     cases/two_cells_shear.toml (issue 13).
+///     cases/two_cells_shear.toml (issue 13); suspension-one-cell: suspension.toml with one cell
+///     (cells.hematocrit = 0.017), the same N.
 std::unique_ptr<sim::Simulation> makeVesselProblem(const std::string& name, const std::filesystem::path& casesDir);
 
 }  // namespace rbcsph::scenario
