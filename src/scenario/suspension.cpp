@@ -22,6 +22,7 @@ const std::vector<io::CsvColumn> kColumns{{"time", "s"},
                                           {"tube_to_discharge", "1"},
                                           {"cell_free_layer_bottom", "m"},
                                           {"cell_free_layer_top", "m"}};
+const std::vector<io::CsvColumn> kProfileColumns{{"time", "s"}, {"y", "m"}, {"vx", "m/s"}, {"cell_fraction", "1"}};
 enum Col : std::size_t { kTime, kFlux, kMean, kMuRel, kHt, kHd, kRatio, kCflBottom, kCflTop };
 /// Width of the columns along x over which the cell-free layer is averaged (m).
 constexpr Real kLayerBin = 1e-6;
@@ -30,7 +31,8 @@ constexpr Real kLayerBin = 1e-6;
 SuspensionObserver::SuspensionObserver(const ChannelCase& ch, const FlatChannel& channel,
                                        const std::vector<CellPart>& cells, const fs::path& dir,
                                        const io::Checkpoint* resume)
-    : ch_(ch), channel_(channel), cells_(cells), csv_(openRunCsv(dir / "suspension.csv", kColumns, resume)) {
+    : ch_(ch), channel_(channel), cells_(cells), csv_(openRunCsv(dir / "suspension.csv", kColumns, resume)),
+      profile_(openRunCsv(dir / "suspension_profile.csv", kProfileColumns, resume)) {
     if (!resume) return;
     const auto& flat = checkpointArray(*resume, "suspension.rows");
     const std::size_t w = kColumns.size();
@@ -86,6 +88,28 @@ void SuspensionObserver::sample(const sim::Simulation& s) {
     csv_.row(row);
     csv_.flush();
     rows_.push_back(std::move(row));
+}
+
+void SuspensionObserver::frame(const sim::Simulation& s) {
+    const auto& ps = s.particles();
+    const Real W = channel_.width;
+    const auto bins = static_cast<std::size_t>(std::max<long>(1, std::lround(W / ch_.spacing)));
+    std::vector<Real> sum(bins, 0.0), count(bins, 0.0), cells(bins, 0.0);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.phaseOf(i) == Phase::Wall) continue;
+        const Real u = (ps.y[i] - channel_.y0) / W;
+        if (u < 0 || u >= 1) continue;
+        const auto b = std::min(bins - 1, static_cast<std::size_t>(u * static_cast<Real>(bins)));
+        sum[b] += ps.vx[i];
+        count[b] += 1;
+        cells[b] += ps.cell[i] >= 0;
+    }
+    for (std::size_t b = 0; b < bins; ++b) {
+        const Real y = channel_.y0 + (static_cast<Real>(b) + 0.5) * W / static_cast<Real>(bins);
+        const Real n = count[b];
+        profile_.row({s.time(), y, n > 0 ? sum[b] / n : 0.0, n > 0 ? cells[b] / n : 0.0});
+    }
+    profile_.flush();
 }
 
 void SuspensionObserver::save(io::Checkpoint& c) const {

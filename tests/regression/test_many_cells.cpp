@@ -74,8 +74,10 @@ std::vector<std::string> with(std::vector<std::string> head, const std::vector<s
 
 /// The outputs that must not depend on threads or interruption (summary.json up to "timing").
 void expectSameOutputs(const fs::path& a, const fs::path& b) {
-    for (const char* f : {"series.csv", "cell.csv", "membrane.csv", "run.pvd"})
+    for (const char* f : {"series.csv", "cell.csv", "membrane.csv", "run.pvd", "suspension.csv", "suspension_profile.csv"}) {
+        if (!fs::exists(a / f)) continue;
         EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs between " << a << " and " << b;
+    }
     auto headline = [](const fs::path& p) {
         const std::string t = slurp(p);
         return t.substr(0, t.find("\"timing\""));
@@ -197,6 +199,29 @@ TEST(ManyCells, TwoCellsKilledAndResumedEqualTheUninterruptedRun) {
     EXPECT_EQ(run({"run", "--resume", kil.string(), "--no-plots", "--threads", "1"}, kil.string() + ".r.log"), 0)
         << slurp(kil.string() + ".r.log");
     expectSameOutputs(ref, kil);
+}
+
+TEST(ManyCells, ASuspensionExtendedEqualsTheLongerRun) {
+    // cases/suspension.toml (15 cells, 20,546 particles): run to 1.2 us, then resumed to
+    // 2.4 us, against a run to 2.4 us; suspension.csv and its profile, cell.csv, summary.json
+    // (the suspension's rows are in the checkpoint) byte for byte.
+    const std::vector<std::string> common{"--set", "output.interval=6e-7", "--set", "output.cell_interval=3e-7",
+                                          "--set", "output.checkpoint_interval=6e-7", "--no-plots", "--threads", "1"};
+    const fs::path longer = scratch("susp_long"), extended = scratch("susp_ext");
+    ASSERT_EQ(run(with({"run", kCases + "suspension.toml", "--out", longer.string(), "--set", "time.end=2.4e-6"}, common),
+                  longer.string() + ".log"),
+              0)
+        << slurp(longer.string() + ".log");
+    ASSERT_EQ(run(with({"run", kCases + "suspension.toml", "--out", extended.string(), "--set", "time.end=1.2e-6"}, common),
+                  extended.string() + ".log"),
+              0);
+    ASSERT_EQ(run({"run", "--resume", extended.string(), "--set", "time.end=2.4e-6", "--no-plots", "--threads", "1"},
+                  extended.string() + ".r.log"),
+              0)
+        << slurp(extended.string() + ".r.log");
+    EXPECT_TRUE(fs::exists(longer / "suspension.csv"));
+    EXPECT_TRUE(fs::exists(longer / "suspension_profile.csv"));
+    expectSameOutputs(longer, extended);
 }
 
 TEST(ManyCells, APopulationIsReproducibleForASeedAndPlacedWithoutOverlap) {
