@@ -56,6 +56,9 @@ struct ParticleSet {
     std::vector<Real> p;        ///< pressure (Pa)
     std::vector<Real> mass;     ///< mass per unit depth (kg/m)
     std::vector<Real> wvx, wvy; ///< walls: velocity used in the viscous term (Adami 2012), m/s
+    /// The implicit viscous step's acceleration in the last step, (v^{n+1} - v*)/dt (m/s^2), and
+    /// the warm start of the next solve (sph/viscous_operator.hpp); 0 with the explicit step.
+    std::vector<Real> avx, avy;
     // What a particle is made of (its material), apart from what it is (phase): each particle
     // carries its material's constants, so a region's fluid or a cell's cytoplasm keeps them
     // as it moves, and per-particle loops read them with unit stride.
@@ -70,14 +73,15 @@ struct ParticleSet {
     struct IdField { std::string_view name; std::vector<std::int64_t> ParticleSet::*member; };
 
     /// Every per-particle Real field, in a fixed order.
-    static constexpr std::array<RealField, 14> realFields() {
+    static constexpr std::array<RealField, 16> realFields() {
         return {{{"x", "m", &ParticleSet::x},        {"y", "m", &ParticleSet::y},
                  {"vx", "m/s", &ParticleSet::vx},    {"vy", "m/s", &ParticleSet::vy},
                  {"ax", "m/s^2", &ParticleSet::ax},  {"ay", "m/s^2", &ParticleSet::ay},
                  {"rho", "kg/m^3", &ParticleSet::rho}, {"drho", "kg/m^3/s", &ParticleSet::drho},
                  {"p", "Pa", &ParticleSet::p},       {"mass", "kg/m", &ParticleSet::mass},
                  {"wvx", "m/s", &ParticleSet::wvx},  {"wvy", "m/s", &ParticleSet::wvy},
-                 {"rho0", "kg/m^3", &ParticleSet::rho0}, {"mu", "Pa s", &ParticleSet::mu}}};
+                 {"rho0", "kg/m^3", &ParticleSet::rho0}, {"mu", "Pa s", &ParticleSet::mu},
+                 {"avx", "m/s^2", &ParticleSet::avx},  {"avy", "m/s^2", &ParticleSet::avy}}};
     }
     static constexpr std::array<IntField, 2> intFields() {
         return {{{"phase", &ParticleSet::phase}, {"cell", &ParticleSet::cell}}};

@@ -6,12 +6,14 @@
 
 namespace rbcsph::integrate {
 
-Real TimeStepLimits::smallest() const noexcept { return std::min({cfl, viscous, force}); }
+Real TimeStepLimits::smallest() const noexcept {
+    return viscousImplicit ? std::min(cfl, force) : std::min({cfl, viscous, force});
+}
 
 std::string TimeStepLimits::limiting() const {
     const Real s = smallest();
     if (s == cfl) return "cfl";
-    if (s == viscous) return "viscous";
+    if (s == viscous && !viscousImplicit) return "viscous";
     return "force";
 }
 

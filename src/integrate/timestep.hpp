@@ -11,8 +11,12 @@ struct TimeStepLimits {
     Real cfl = 0;      ///< 0.25 h / c                 (s)
     Real viscous = 0;  ///< 0.125 h^2 / nu_max         (s)
     Real force = 0;    ///< 0.25 sqrt(h / |a|_max)     (s); infinite when |a|_max = 0
+    /// The viscous term is integrated implicitly (issue 14): its limit is reported but does not
+    /// bound the step.
+    bool viscousImplicit = false;
+    /// The smallest limit that bounds the step.
     Real smallest() const noexcept;
-    /// "cfl", "viscous" or "force": which limit is the smallest.
+    /// "cfl", "viscous" or "force": which limit is the smallest of those.
     std::string limiting() const;
 };
 

@@ -17,7 +17,8 @@
 
 namespace rbcsph::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+/// 2: the particle table gained avx, avy (the implicit viscous step's warm start).
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 struct Checkpoint {
     Real time = 0;

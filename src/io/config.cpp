@@ -145,18 +145,43 @@ bool isBareKey(std::string_view k) {
     });
 }
 
+/// "name[k]" -> (name, k); anything else -> (segment, npos).
+std::pair<std::string, std::size_t> tableIndexOf(const std::string& seg) {
+    const std::size_t br = seg.find('[');
+    if (br == std::string::npos || br == 0 || seg.back() != ']' || seg.size() - br < 3) return {seg, std::string::npos};
+    const std::string digits = seg.substr(br + 1, seg.size() - br - 2);
+    if (digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return {seg, std::string::npos};
+    return {seg.substr(0, br), static_cast<std::size_t>(std::stoul(digits))};
+}
+
+/// True for a non-empty array whose elements are all tables (`[[name]]` in TOML).
+bool isArrayOfTables(const toml::node& n) {
+    const auto* a = n.as_array();
+    return a && !a->empty() && std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_table(); });
+}
+
 /// Collect every leaf key "a.b.c" of a table, and every empty table (a section with no keys is
-/// a leaf too, so that a misspelt empty section is not ignored). A segment that is not a bare
+/// a leaf too, so that a misspelt empty section is not ignored). The tables of an array of
+/// tables are entered as "name[k]" (their keys "name[k].key"). A segment that is not a bare
 /// key is written quoted, so it can never equal a key that a getter used.
 void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<std::string>& out) {
     for (const auto& [k, v] : t) {
         const std::string seg = isBareKey(k.str()) ? std::string(k.str()) : '"' + std::string(k.str()) + '"';
         std::string key = prefix.empty() ? seg : prefix + "." + seg;
         const auto* sub = v.as_table();
-        if (sub && !sub->empty())
+        if (sub && !sub->empty()) {
             collectLeaves(*sub, key, out);
-        else
+        } else if (isArrayOfTables(v)) {
+            std::size_t idx = 0;
+            for (const auto& e : *v.as_array()) {
+                const std::string ek = key + "[" + std::to_string(idx++) + "]";
+                if (e.as_table()->empty()) out.push_back(ek);
+                else collectLeaves(*e.as_table(), ek, out);
+            }
+        } else {
             out.push_back(key);
+        }
     }
 }
 
@@ -268,16 +293,28 @@ struct Config::Impl {
     template <class T>
     void record(std::string_view key, T value) {
         used.insert(std::string(key));
-        // Insert into nested tables of `resolved`.
+        // Insert into nested tables of `resolved`; a segment "name[k]" is table k of the
+        // array of tables `name`.
         toml::table* t = &resolved;
         std::string k(key);
         std::size_t pos;
         while ((pos = k.find('.')) != std::string::npos) {
             const std::string head = k.substr(0, pos);
+            k = k.substr(pos + 1);
+            const std::size_t br = head.find('[');
+            if (br != std::string::npos) {
+                const std::string name = head.substr(0, br);
+                const auto idx = static_cast<std::size_t>(std::stoull(head.substr(br + 1)));
+                auto it = t->find(name);
+                if (it == t->end() || !it->second.is_array()) t->insert_or_assign(name, toml::array{});
+                toml::array& arr = *(*t)[name].as_array();
+                while (arr.size() <= idx) arr.push_back(toml::table{});
+                t = arr[idx].as_table();
+                continue;
+            }
             auto it = t->find(head);
             if (it == t->end() || !it->second.is_table()) t->insert_or_assign(head, toml::table{});
             t = (*t)[head].as_table();
-            k = k.substr(pos + 1);
         }
         t->insert_or_assign(k, value);
     }
@@ -328,10 +365,12 @@ void Config::applyOverride(std::string_view assignment) {
     key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }),
               key.end());
     if (key.find('.') == std::string::npos) throw UserError(shown + ": expected section.key=value");
-    // Every segment must be a bare key: "a..b", ".a" or "a." address nothing a getter reads.
+    // Every segment must be a bare key: "a..b", ".a" or "a." address nothing a getter reads. A
+    // segment before the last may index an array of tables: "region[0].viscosity".
     for (std::size_t start = 0;;) {
         const std::size_t dot = key.find('.', start);
-        const std::string seg = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        std::string seg = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (dot != std::string::npos) seg = tableIndexOf(seg).first;
         if (!isBareKey(seg))
             throw UserError(shown + ": expected section.key=value with keys of letters, digits, _ and -");
         if (dot == std::string::npos) break;
@@ -354,6 +393,16 @@ void Config::applyOverride(std::string_view assignment) {
     std::size_t pos;
     while ((pos = k.find('.')) != std::string::npos) {
         const std::string head = k.substr(0, pos);
+        if (const auto [name, index] = tableIndexOf(head); index != std::string::npos) {
+            // An existing table of an array of tables: the override changes a key inside it.
+            const auto* arr = t->get_as<toml::array>(name);
+            if (!arr || index >= arr->size() || !(*arr)[index].is_table())
+                throw UserError(shown + ": there is no table " + head + " ([[" + name + "]] number " +
+                                std::to_string(index) + ", counted from 0) to set a key in");
+            t = (*t->get_as<toml::array>(name))[index].as_table();
+            k = k.substr(pos + 1);
+            continue;
+        }
         auto it = t->find(head);
         if (it == t->end()) t->insert_or_assign(head, toml::table{});
         else if (!it->second.is_table())
@@ -365,6 +414,37 @@ void Config::applyOverride(std::string_view assignment) {
 }
 
 bool Config::has(std::string_view key) const { return impl_->find(key) != nullptr; }
+
+std::vector<Real> Config::requiredRealArray(std::string_view key, std::size_t length, Bounds bounds) {
+    const toml::node* n = impl_->find(key);
+    const std::string want = "an array of " + std::to_string(length) + " numbers, each " + bounds.describe();
+    if (!n) impl_->fail(key, "", "missing; expected " + want);
+    const auto* arr = n->as_array();
+    if (!arr || arr->size() != length) impl_->fail(key, nodeText(*n), "expected " + want);
+    std::vector<Real> v;
+    toml::array out;
+    for (const auto& e : *arr) {
+        Real x = 0;
+        if (e.is_floating_point()) x = *e.value<double>();
+        else if (e.is_integer()) x = static_cast<Real>(*e.value<std::int64_t>());
+        else impl_->fail(key, nodeText(*n), "expected " + want);
+        if (!bounds.contains(x)) impl_->fail(key, nodeText(*n), "expected " + want);
+        v.push_back(x);
+        out.push_back(x);
+    }
+    impl_->record(key, out);
+    return v;
+}
+
+std::size_t Config::tableCount(std::string_view key) {
+    const toml::node* n = impl_->find(key);
+    if (!n) return 0;
+    const auto* arr = n->as_array();
+    if (!arr || !std::all_of(arr->begin(), arr->end(), [](const toml::node& e) { return e.is_table(); }))
+        impl_->fail(key, nodeText(*n), "expected tables [[" + std::string(key) + "]], got " + nodeType(*n));
+    if (arr->empty()) impl_->used.insert(std::string(key));  // `key = []`: nothing to read, nothing unknown
+    return arr->size();
+}
 
 Real Config::real(std::string_view key, Real def, Bounds bounds) {
     const toml::node* n = impl_->find(key);

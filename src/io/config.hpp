@@ -62,6 +62,13 @@ public:
     /// A list of strings (each checked against `allowed` when not empty).
     std::vector<std::string> stringList(std::string_view key, std::vector<std::string> def,
                                         const std::vector<std::string>& allowed = {});
+    /// A fixed-length array of numbers (e.g. `lo = [x, y]`), each within `bounds`. Required
+    /// (UserError when missing).
+    std::vector<Real> requiredRealArray(std::string_view key, std::size_t length, Bounds bounds = {});
+    /// The number of tables in the array of tables `[[key]]` (0 when absent; UserError when
+    /// `key` is something else). Read table k's keys as "key[k].name" with the getters above:
+    /// a key may index an array of tables at any segment, and finish() checks those keys too.
+    std::size_t tableCount(std::string_view key);
     /// True if the key is present in the file or overrides (does not mark it as used).
     bool has(std::string_view key) const;
 

@@ -29,7 +29,10 @@ BuiltChannel buildLammpsPoiseuille(int nx, int ny) {
 }
 
 std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile) {
-    Scene scene = buildScene(Case::fromFile(caseFile).spec());
+    // The benchmarks' cell problems keep the explicit viscous step that their history was
+    // measured with (docs/performance.md); the implicit step is timed by whole runs
+    // (docs/validation.md, issue 14).
+    Scene scene = buildScene(Case::fromFile(caseFile, {"time.viscosity=explicit"}).spec());
     ParticleSet particles = std::move(scene.particles);
     return makeSimulation(scene, std::move(particles));
 }

@@ -10,11 +10,16 @@ CaseSpec parseCase(io::Config& cfg) {
     c.description = cfg.string("case.description", "");
     if (c.kind == "cell") {
         CellsSpec cells;
-        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readCellKeys(cfg, ch, cells); });
+        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) {
+            readFluidKeys(cfg, ch, c.fluids);
+            readCellKeys(cfg, ch, cells);
+        });
+        checkFluidKeys(cfg, c.channel, c.fluids);
         checkCellKeys(cfg, c.channel, cells);
         c.cells = std::move(cells);
     } else {
-        c.channel = parseChannelCase(cfg);
+        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readFluidKeys(cfg, ch, c.fluids); });
+        checkFluidKeys(cfg, c.channel, c.fluids);
     }
     return c;
 }

@@ -15,6 +15,7 @@
 #include "io/config.hpp"
 #include "scenario/cells.hpp"
 #include "scenario/channel.hpp"
+#include "scenario/fluids.hpp"
 
 namespace rbcsph::scenario {
 
@@ -26,6 +27,8 @@ struct CaseSpec {
     ChannelCase channel;
     /// The cells and what they share (kind = "cell": one cell, from [membrane] and [cytoplasm]).
     std::optional<CellsSpec> cells;
+    /// Regions of other fluids ([[region]]) and the viscous step (time.viscosity...).
+    FluidsSpec fluids;
     /// Seconds between samples of the parts' metrics (cell.csv; a channel samples at frames).
     Real sampleInterval() const noexcept { return cells ? cells->cellInterval : channel.outputInterval; }
 };

@@ -184,11 +184,17 @@ const std::vector<io::CsvColumn> kProfileColumns{
 
 ChannelProfiles::ChannelProfiles(const ChannelCase& c, int bins, const std::filesystem::path& dir,
                                  const io::Checkpoint* resume)
+    : ChannelProfiles(c, bins, dir, resume, [&c](Real y, Real t) { return channelAnalytic(c, y, t); },
+                      analysis::channelPeakSpeed(c.bodyForce, c.bottomVelocity, c.topVelocity,
+                                                 c.viscosity / c.density, c.width)) {}
+
+ChannelProfiles::ChannelProfiles(const ChannelCase& c, int bins, const std::filesystem::path& dir,
+                                 const io::Checkpoint* resume, Reference reference, Real peak)
     : c_(c),
+      reference_(std::move(reference)),
       bins_(bins),
       dir_(dir),
-      peak_(analysis::channelPeakSpeed(c.bodyForce, c.bottomVelocity, c.topVelocity, c.viscosity / c.density,
-                                       c.width)),
+      peak_(peak),
       profiles_(openRunCsv(dir / "profiles.csv", kProfileColumns, resume)) {
     if (!resume) return;
     times_ = checkpointArray(*resume, "channel.times");
@@ -200,9 +206,9 @@ void ChannelProfiles::frame(const sim::Simulation& s) {
     const Real t = s.time();
     const auto p = analysis::binVelocityX(s.particles(), Phase::Plasma, 0.0, c_.width, bins_);
     for (std::size_t b = 0; b < p.y.size(); ++b)
-        profiles_.row({t, p.y[b], p.vx[b], channelAnalytic(c_, p.y[b], t), static_cast<Real>(p.count[b])});
+        profiles_.row({t, p.y[b], p.vx[b], reference_(p.y[b], t), static_cast<Real>(p.count[b])});
     profiles_.flush();
-    const auto e = analysis::profileError(p, [&](Real y) { return channelAnalytic(c_, y, t); }, peak_);
+    const auto e = analysis::profileError(p, [&](Real y) { return reference_(y, t); }, peak_);
     times_.push_back(t);
     l2_.push_back(e.l2);
     linf_.push_back(e.linf);
@@ -215,9 +221,9 @@ void ChannelProfiles::finish(const sim::Simulation& s) {
                        {{"y", "m"}, {"vx", "m/s"}, {"vx_analytic", "m/s"}, {"vx_steady", "m/s"}, {"count", "1"}});
     constexpr Real inf = std::numeric_limits<Real>::infinity();
     for (std::size_t k = 0; k < pf.y.size(); ++k)
-        last.row({pf.y[k], pf.vx[k], channelAnalytic(c_, pf.y[k], s.time()), channelAnalytic(c_, pf.y[k], inf),
+        last.row({pf.y[k], pf.vx[k], reference_(pf.y[k], s.time()), reference_(pf.y[k], inf),
                   static_cast<Real>(pf.count[k])});
-    const auto steady = analysis::profileError(pf, [&](Real y) { return channelAnalytic(c_, y, inf); }, peak_);
+    const auto steady = analysis::profileError(pf, [&](Real y) { return reference_(y, inf); }, peak_);
     steadyL2_ = steady.l2;
     steadyLinf_ = steady.linf;
     sphPeak_ = *std::max_element(pf.vx.begin(), pf.vx.end());

@@ -80,7 +80,12 @@ Real channelAnalytic(const ChannelCase& c, Real y, Real t);
 /// one (profile.csv) and the errors in summary.json.
 class ChannelProfiles final : public RunObserver {
 public:
+    /// The reference profile v(y, t) and its peak speed (m/s).
+    using Reference = std::function<Real(Real y, Real t)>;
     ChannelProfiles(const ChannelCase& c, int bins, const std::filesystem::path& dir, const io::Checkpoint* resume);
+    /// Against another reference (layers of fluids, issue 14: their steady profile at every t).
+    ChannelProfiles(const ChannelCase& c, int bins, const std::filesystem::path& dir, const io::Checkpoint* resume,
+                    Reference reference, Real peak);
     void frame(const sim::Simulation& s) override;
     void finish(const sim::Simulation& s) override;
     void save(io::Checkpoint& c) const override;
@@ -89,6 +94,7 @@ public:
 
 private:
     const ChannelCase& c_;
+    Reference reference_;
     int bins_;
     std::filesystem::path dir_;
     Real peak_;

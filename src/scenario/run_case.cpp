@@ -12,6 +12,25 @@ namespace rbcsph::scenario {
 
 namespace fs = std::filesystem;
 
+namespace {
+/// How the viscous term was stepped and, for the implicit step, its solves over the run.
+io::Json viscousStepJson(const FluidsSpec& f, const sim::Simulation& s) {
+    io::Json j;
+    j.set("method", f.viscosity);
+    if (!f.implicit()) return j;
+    const sim::ViscousSolveTotals& t = s.viscousTotals();
+    j.set("scheme", "backward Euler, Jacobi-preconditioned conjugate gradients")
+        .set("tolerance", f.tolerance)
+        .set("max_iterations_allowed", f.maxIterations)
+        .set("solves", t.solves)
+        .set("iterations_total", t.iterations)
+        .set("iterations_mean", t.solves > 0 ? static_cast<Real>(t.iterations) / static_cast<Real>(t.solves) : 0.0)
+        .set("iterations_max", t.maxIterations)
+        .set("residual_max", t.maxResidual);
+    return j;
+}
+}  // namespace
+
 int runCase(const RunOptions& opt) {
     if (!opt.resume && opt.caseFile.empty())
         throw UserError("run: a case file is required (e.g. cases/poiseuille_startup.toml)");
@@ -25,6 +44,8 @@ int runCase(const RunOptions& opt) {
     io::Json runInfo;
     const auto resume = startRunDirectory(cs.config(), opt, runInfo);
     const io::Checkpoint* ck = resume ? &*resume : nullptr;
+    runInfo.set("time_viscosity", spec.fluids.viscosity);
+    runInfo.write(opt.out / "run.json");
     std::fputs(describeScene(scene).c_str(), stderr);
 
     std::vector<coupling::MembraneForce*> membranes;
@@ -67,7 +88,8 @@ int runCase(const RunOptions& opt) {
         .set("dt_limits_s", io::Json()
                                 .set("cfl", scene.limits.cfl)
                                 .set("viscous", scene.limits.viscous)
-                                .set("force", scene.limits.force));
+                                .set("force", scene.limits.force))
+        .set("viscous_step", viscousStepJson(spec.fluids, s));
     if (scene.cells.empty())
         summary.set("fluid_particles_across", scene.across)
             .set("wall_layers", scene.wallLayers)

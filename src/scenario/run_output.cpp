@@ -23,7 +23,10 @@ const std::vector<io::CsvColumn> kSeriesColumns{{"time", "s"},
                                                 {"density_error_max", "1"},
                                                 {"density_error_mean", "1"},
                                                 {"momentum_x", "kg/s"},
-                                                {"momentum_y", "kg/s"}};
+                                                {"momentum_y", "kg/s"},
+                                                // issue 14: the frame's step's implicit viscous solve
+                                                {"viscous_iterations", "1"},
+                                                {"viscous_residual", "1"}};
 
 // The one piece of process-wide state: signal handlers can only talk through a flag. It is
 // read and cleared by the loop that installed the handlers.
@@ -97,6 +100,9 @@ std::optional<io::Checkpoint> startRunDirectory(const io::Config& cfg, const Run
 void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c) {
     s.setClock(c.time, c.step);
     s.restoreNeighbours(checkpointArray(c, "sim.neighbour_x"), checkpointArray(c, "sim.neighbour_y"));
+    const auto& v = checkpointArray(c, "sim.viscous_totals");
+    s.setViscousTotals({static_cast<long long>(v.at(0)), static_cast<long long>(v.at(1)), static_cast<int>(v.at(2)),
+                        v.at(3)});
 }
 
 io::CsvWriter openRunCsv(const fs::path& file, const std::vector<io::CsvColumn>& columns,
@@ -146,8 +152,9 @@ void RunOutput::series(const sim::Simulation& s) {
         py += ps.mass[i] * ps.vy[i];
         ++nf;
     }
+    const solver::CgStats& vs = s.lastViscousSolve();
     csv_->row({s.time(), static_cast<Real>(s.stepCount()), ke, vmax, emax, nf ? esum / static_cast<Real>(nf) : 0.0, px,
-               py});
+               py, static_cast<Real>(vs.iterations), vs.residual});
     csv_->flush();
 }
 
@@ -182,6 +189,9 @@ double runTimeLoop(sim::Simulation& s, const TimeLoop& loop, const RunOptions& o
         if (loop.saveState) loop.saveState(c);
         c.extra["sim.neighbour_x"] = s.neighbourBuildX();
         c.extra["sim.neighbour_y"] = s.neighbourBuildY();
+        const sim::ViscousSolveTotals& vt = s.viscousTotals();
+        c.extra["sim.viscous_totals"] = {static_cast<Real>(vt.solves), static_cast<Real>(vt.iterations),
+                                         static_cast<Real>(vt.maxIterations), vt.maxResidual};
         io::writeCheckpoint(opt.out / "checkpoint.bin", c);
     };
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "analysis/analytic.hpp"
 #include "core/error.hpp"
 
 namespace rbcsph::scenario {
@@ -40,18 +41,25 @@ Scene buildScene(const CaseSpec& spec) {
     s.soundSpeedAuto = b.soundSpeedAuto;
     s.limits = b.limits;
     s.dtChoice = b.dtChoice;
-    if (!spec.cells) {
-        countPhases(s);
-        return s;
-    }
-
     const ChannelCase& ch = spec.channel;
-    s.cells = placeCells(*spec.cells, ch, s.soundSpeed, s.particles, s.params, s.removed);
-    // Time step: the viscous limit of the most diffusive material, and the membrane springs'.
+    // The fluids (issue 14): regions of other fluids on the lattice, the viscous step. With
+    // regions, "auto" sound speed takes the most viscous fluid's nu and the least viscous one's
+    // peak speed (Morris 1997's criterion, bounded from above).
+    applyFluids(spec.fluids, ch, s.particles, s.params);
+    if (!spec.fluids.regions.empty() && s.soundSpeedAuto) {
+        const auto [nuLo, nuHi] = kinematicViscosityRange(spec.fluids, ch);
+        const Real peak = analysis::channelPeakSpeed(ch.bodyForce, ch.bottomVelocity, ch.topVelocity, nuLo, ch.width);
+        s.soundSpeed = integrate::soundSpeedMorris1997(peak, ch.width, nuHi, std::fabs(ch.bodyForce));
+        s.params.fluid.eos.c = s.soundSpeed;
+    }
+    if (spec.cells) s.cells = placeCells(*spec.cells, ch, s.soundSpeed, s.particles, s.params, s.removed);
+    // Time step: the viscous limit of the most diffusive material (not binding when the viscous
+    // step is implicit), and the membrane springs'.
     Real nuMax = 0;
     for (std::size_t i = 0; i < s.particles.size(); ++i)
         if (s.particles.phaseOf(i) != Phase::Wall) nuMax = std::max(nuMax, s.particles.mu[i] / s.particles.rho0[i]);
     s.limits = integrate::timeStepLimits(s.params.fluid.h, s.soundSpeed, nuMax, std::fabs(ch.bodyForce));
+    s.limits.viscousImplicit = spec.fluids.implicit();
     auto& p = s.params;
     if (ch.dt) {
         p.dt = *ch.dt;
@@ -82,7 +90,15 @@ std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
                                                         const std::filesystem::path& dir, const io::Checkpoint* resume) {
     std::vector<std::unique_ptr<RunObserver>> obs;
     if (!scene.spec.cells) {
-        obs.push_back(std::make_unique<ChannelProfiles>(scene.spec.channel, scene.across, dir, resume));
+        const ChannelCase& ch = scene.spec.channel;
+        if (scene.spec.fluids.regions.empty()) {
+            obs.push_back(std::make_unique<ChannelProfiles>(ch, scene.across, dir, resume));
+        } else if (const auto layers = layeredChannel(scene.spec.fluids, ch)) {
+            // Layers of fluids: their steady profile is the reference at every frame.
+            const analysis::LayeredChannel lc = *layers;
+            obs.push_back(std::make_unique<ChannelProfiles>(
+                ch, scene.across, dir, resume, [lc](Real y, Real) { return lc.velocity(y); }, lc.peakSpeed()));
+        }
         return obs;
     }
     // cell.csv and membrane.csv hold one cell (a case has one [membrane]).
@@ -96,13 +112,14 @@ std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
 std::string describeScene(const Scene& s) {
     char b[768];
     const char* speed = s.soundSpeedAuto ? "auto, Morris 1997" : "given";
+    const char* implicitNote = s.limits.viscousImplicit ? " (implicit viscous step: not binding)" : "";
     if (s.cells.empty()) {
         std::snprintf(b, sizeof b,
                       "rbcsph: channel %d x %d fluid particles + %d wall layers per side (%zu particles), "
                       "h = %.4g m, c = %.4g m/s (%s)\n"
-                      "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s, force %.3g s\n",
+                      "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s%s, force %.3g s\n",
                       s.along, s.across, s.wallLayers, s.count(Phase::Plasma) + s.count(Phase::Wall), s.params.fluid.h, s.soundSpeed, speed,
-                      s.params.dt, s.dtChoice.c_str(), s.limits.cfl, s.limits.viscous, s.limits.force);
+                      s.params.dt, s.dtChoice.c_str(), s.limits.cfl, s.limits.viscous, implicitNote, s.limits.force);
         return b;
     }
     std::size_t cyto = 0;
@@ -116,11 +133,11 @@ std::string describeScene(const Scene& s) {
     std::snprintf(b, sizeof b,
                   "rbcsph: cell: %zu membrane, %zu cytoplasm, %zu plasma, %zu wall particles (%zu lattice sites "
                   "cleared); cytoplasm fills %.4g um^2 of the %.4g um^2 enclosed\n"
-                  "rbcsph: c = %.4g m/s (%s); dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g, force %.3g, membrane "
+                  "rbcsph: c = %.4g m/s (%s); dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g%s, force %.3g, membrane "
                   "%.3g s\n",
                   s.count(Phase::Membrane), cyto, s.count(Phase::Plasma), s.count(Phase::Wall), s.removed,
                   filled * 1e12, enclosed * 1e12, s.soundSpeed, speed, s.params.dt, s.dtChoice.c_str(), s.limits.cfl,
-                  s.limits.viscous, s.limits.force, membraneLimit);
+                  s.limits.viscous, implicitNote, s.limits.force, membraneLimit);
     return b;
 }
 

@@ -1,5 +1,6 @@
 #include "sim/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -9,8 +10,17 @@
 
 namespace rbcsph::sim {
 
+namespace {
+/// The parameters as the simulation uses them: with the implicit viscous step the pair loop
+/// leaves the viscous term out (issue 14).
+SimulationParams prepared(SimulationParams p) {
+    if (p.viscousStep == ViscousStep::Implicit) p.fluid.viscousTerm = false;
+    return p;
+}
+}  // namespace
+
 Simulation::Simulation(SimulationParams params, ParticleSet initial)
-    : params_(params), ps_(std::move(initial)), fluid_(params.fluid) {
+    : params_(prepared(params)), ps_(std::move(initial)), fluid_(params_.fluid) {
     RBCSPH_CHECK_GT(params_.dt, 0.0);
     RBCSPH_CHECK_EQ(ps_.rho0.size(), ps_.size());
     for (std::size_t i = 0; i < ps_.size(); ++i) RBCSPH_CHECK_GT(ps_.rho0[i], 0.0);
@@ -25,6 +35,7 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
     tFluid_ = timers_.slot("fluid");
     tTerms_ = timers_.slot("membrane+coupling");
     tIntegrate_ = timers_.slot("integration");
+    tViscosity_ = timers_.slot("viscosity");
     tGuards_ = timers_.slot("guards");
 }
 
@@ -40,9 +51,18 @@ void Simulation::step() {
     const Real dt = params_.dt;
     // The drift measures how far the particles moved since the list's build as it moves them.
     const bool listFits = list_.builtX().size() == ps_.size();
+    const bool implicitViscosity = params_.viscousStep == ViscousStep::Implicit;
     Real moved2 = 0;
     {
         ScopedTimer t(timers_, tIntegrate_);
+        // Implicit viscosity: the first kick, which sets the drift's velocity, takes the last
+        // solve's viscous acceleration with the explicit one (docs/equations.md 7.1), so that
+        // the particles drift with v^n where the two balance; the solve takes it out again.
+        if (implicitViscosity) {
+            addLaggedViscousAcceleration();
+            vStartX_ = ps_.vx;  // v^n, for the walls' extrapolation in the solve
+            vStartY_ = ps_.vy;
+        }
         moved2 = integrate::kickDrift(ps_, params_.box, 0.5 * dt, dt, listFits ? list_.builtX().data() : nullptr,
                                       listFits ? list_.builtY().data() : nullptr, params_.wallsMove);
     }
@@ -66,8 +86,46 @@ void Simulation::step() {
         ScopedTimer t(timers_, tIntegrate_);
         screened = integrate::kickAndScreen(ps_, 0.5 * dt, guardScreen());
     }
-    ScopedTimer t(timers_, tGuards_);
-    if (!screened) checkGuards();
+    {
+        ScopedTimer t(timers_, tGuards_);
+        if (!screened) checkGuards();
+    }
+    if (implicitViscosity) {
+        ScopedTimer t(timers_, tViscosity_);
+        solveViscosity();
+    }
+}
+
+void Simulation::addLaggedViscousAcceleration() {
+    const std::size_t n = ps_.size();
+    Real* __restrict ax = ps_.ax.data();
+    Real* __restrict ay = ps_.ay.data();
+    const Real* __restrict avx = ps_.avx.data();
+    const Real* __restrict avy = ps_.avy.data();
+#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i) {  // walls' avx, avy stay 0
+        ax[i] += avx[i];
+        ay[i] += avy[i];
+    }
+}
+
+void Simulation::solveViscosity() {
+    const sph::FluidParams& fp = fluid_.params();
+    lastViscous_ = viscous_.step(ps_, list_, fluid_.kernel(), fp.etaFactor * fp.h * fp.h, params_.dt,
+                                 params_.viscousSolver, 0.5, vStartX_.data(), vStartY_.data());
+    ++viscousTotals_.solves;
+    viscousTotals_.iterations += lastViscous_.iterations;
+    viscousTotals_.maxIterations = std::max(viscousTotals_.maxIterations, lastViscous_.iterations);
+    viscousTotals_.maxResidual = std::max(viscousTotals_.maxResidual, lastViscous_.residual);
+    if (lastViscous_.converged) return;
+    std::ostringstream os;
+    os.precision(4);
+    os << "guard 'implicit viscous solve did not converge' at step " << step_ << ", t = " << time_
+       << " s: relative residual " << lastViscous_.residual << " after " << lastViscous_.iterations
+       << " conjugate-gradient iterations (tolerance " << params_.viscousSolver.tolerance << ", limit "
+       << params_.viscousSolver.maxIterations
+       << "); reduce time.dt, raise time.viscosity_max_iterations or check the case";
+    throw InstabilityError(os.str());
 }
 
 integrate::StateScreen Simulation::guardScreen() const {
@@ -90,7 +148,17 @@ void Simulation::restoreNeighbours(const std::vector<Real>& x0, const std::vecto
 void Simulation::rebuildNeighbours() {
     const Real cutoff = fluid_.kernel().support();
     const Real skin = params_.skinFraction * cutoff;
-    ps_.permute(list_.sortOrder(params_.box, cutoff, skin, ps_.x, ps_.y));
+    const std::vector<std::uint32_t> order = list_.sortOrder(params_.box, cutoff, skin, ps_.x, ps_.y);
+    ps_.permute(order);
+    if (vStartX_.size() == ps_.size()) {  // the step's copy of v^n follows its particles
+        std::vector<Real> tx(ps_.size()), ty(ps_.size());
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            tx[k] = vStartX_[order[k]];
+            ty[k] = vStartY_[order[k]];
+        }
+        vStartX_.swap(tx);
+        vStartY_.swap(ty);
+    }
     for (std::size_t i = 0; i < ps_.size(); ++i)
         indexOfId_[static_cast<std::size_t>(ps_.id[i])] = static_cast<std::uint32_t>(i);
     list_.build(params_.box, cutoff, skin, ps_.x, ps_.y);

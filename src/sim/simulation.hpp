@@ -16,9 +16,17 @@
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
+#include "solver/cg.hpp"
 #include "sph/fluid_forces.hpp"
+#include "sph/viscous_operator.hpp"
 
 namespace rbcsph::sim {
+
+/// How the viscous term is integrated (issue 14; docs/equations.md section 7.1).
+enum class ViscousStep {
+    Explicit,  ///< in the pair loop, with the kicks (dt below 0.125 h^2/nu)
+    Implicit   ///< backward Euler after the second kick, by conjugate gradients (sph/viscous_operator.hpp)
+};
 
 struct SimulationParams {
     Box box{};
@@ -38,6 +46,18 @@ struct SimulationParams {
     /// x), or stay in place and carry it as the surface velocity of a body that slides along
     /// itself (a spinning circle, walls of any shape).
     bool wallsMove = true;
+    /// The viscous term: explicit (the library's default) or implicit; the solver's tolerance
+    /// and iteration limit for the implicit step.
+    ViscousStep viscousStep = ViscousStep::Explicit;
+    solver::CgSettings viscousSolver{};
+};
+
+/// The implicit viscous step's solves over a run (summary.json; kept in checkpoints).
+struct ViscousSolveTotals {
+    long long solves = 0;
+    long long iterations = 0;
+    int maxIterations = 0;
+    Real maxResidual = 0;
 };
 
 class Simulation {
@@ -75,6 +95,11 @@ public:
     void restoreNeighbours(const std::vector<Real>& x0, const std::vector<Real>& y0);
     /// Restore time and step count (checkpoint restart).
     void setClock(Real time, long long step) { time_ = time; step_ = step; }
+    /// The last implicit viscous solve (zeros before the first and with the explicit step).
+    const solver::CgStats& lastViscousSolve() const noexcept { return lastViscous_; }
+    /// Over the run so far; restored from a checkpoint with setViscousTotals.
+    const ViscousSolveTotals& viscousTotals() const noexcept { return viscousTotals_; }
+    void setViscousTotals(const ViscousSolveTotals& t) noexcept { viscousTotals_ = t; }
 
     /// Throw InstabilityError naming the check, step, time and particle id if the state is
     /// unphysical: NaN/Inf, a particle outside the box (along y, or along x after a jump
@@ -86,6 +111,10 @@ public:
 private:
     void computeForces();
     void rebuildNeighbours();
+    /// The implicit viscous step (throws InstabilityError when the solve does not converge).
+    void solveViscosity();
+    /// a += a_v of the last solve (avx, avy), before the first kick.
+    void addLaggedViscousAcceleration();
 
     SimulationParams params_;
     ParticleSet ps_;
@@ -94,10 +123,14 @@ private:
     mutable long long cellsStep_ = -1;
     sph::FluidForces fluid_;
     boundary::WallsAdami2012 walls_;  ///< caches per list build, rebuilt from the list alone
+    sph::ImplicitViscosity viscous_;  ///< scratch only: its warm start is the particles' avx, avy
+    solver::CgStats lastViscous_{};
+    std::vector<Real> vStartX_, vStartY_;  ///< v^n during a step (scratch: v at the step's start)
+    ViscousSolveTotals viscousTotals_{};
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
     Timers timers_;
-    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_;
+    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tViscosity_, tGuards_;
     Real time_ = 0;
     long long step_ = 0;
     long long rebuilds_ = 0;

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "neighbor/batch_avx512.hpp"
+#include "sph/viscosity_morris1997.hpp"
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -25,6 +26,7 @@ namespace {
 /// What the half-list pair loop reads and writes: per-particle arrays and constants.
 struct PairInputs {
     const Real *x, *y, *vx, *vy, *wvx, *wvy, *m, *pr, *ir, *muIr;
+    const Real* mu;  ///< the materials' viscosities, for the interface factor (issue 14)
     const std::int32_t* phase;
     Real *drho, *ax, *ay;
     Real rc2, eta2, invH;
@@ -42,6 +44,7 @@ struct RepRow {
 /// Per i: its own quantities and its repulsion row.
 struct PairI {
     Real x, y, vx, vy, vvx, vvy, m, pr, ir, mu;
+    Real muMaterial;  ///< i's viscosity for the interface factor (mu is 0 when the loop has no viscous term)
     bool wall;
     const RepRow* rep;
 };
@@ -70,7 +73,9 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
             const Real F = q < 1.0 ? in.fInA + in.fInB * q : in.fOut * (2.0 - q) * (2.0 - q) / r;
             const Real C = F * ((pi.vx - in.vx[j]) * dx + (pi.vy - in.vy[j]) * dy);
             const Real P = F * (pi.pr + in.pr[j]);
-            const Real V = F * r2 / (r2 + in.eta2) * pi.ir * (pi.mu * in.ir[j] + in.muIr[j]);
+            // Issue 14: times the interface factor s_ij (1 for equal viscosities; viscosity_morris1997.hpp).
+            const Real V = F * r2 / (r2 + in.eta2) * pi.ir * (pi.mu * in.ir[j] + in.muIr[j]) *
+                           interfaceViscosityFactor(pi.muMaterial, in.mu[j]);
             // The viscous term takes a wall's extrapolated velocity (Adami 2012).
             const Real tx = V * (pi.vvx - (jw ? in.wvx[j] : in.vx[j])) - P * dx;
             const Real ty = V * (pi.vvy - (jw ? in.wvy[j] : in.vy[j])) - P * dy;
@@ -105,7 +110,8 @@ struct PairRun {
     const neighbor::StripList::Batch* bt;
     const std::uint32_t* batchStart;  ///< particle i's batches: [batchStart[i], batchStart[i + 1])
     const RepRow* rep;
-    Real mu;
+    Real mu;  ///< i's viscosity in the viscous term (0 when the loop has none)
+    Real muMaterial;  ///< i's viscosity for the interface factor (issue 14)
     bool wall;
 };
 
@@ -131,6 +137,7 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
     const Real* __restrict prs = in.pr;
     const Real* __restrict irs = in.ir;
     const Real* __restrict muIrs = in.muIr;
+    const Real* __restrict mus = in.mu;
     const std::int32_t* __restrict phases = in.phase;
     Real* const drhoOut = in.drho;
     Real* const axOut = in.ax;
@@ -140,7 +147,7 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
                   fInA = _mm512_set1_pd(in.fInA), fOut = _mm512_set1_pd(in.fOut),
                   lx = _mm512_set1_pd(in.lx), invLx = _mm512_set1_pd(in.invLx), zero = _mm512_setzero_pd(),
                   fInBr = _mm512_set1_pd(in.fInB * in.invH), hh = _mm512_set1_pd(1.0 / in.invH),
-                  mui = _mm512_set1_pd(run.mu);
+                  mui = _mm512_set1_pd(run.mu), muMat = _mm512_set1_pd(run.muMaterial);
     __m512d tabD = zero, tabDj = zero, tabR = zero;
     if constexpr (Rep) {
         const RepRow& rr = *run.rep;
@@ -211,9 +218,16 @@ void pairHalfAvx512(const PairInputs& in, const PairRun& run) {
             __m512d V;
             if constexpr (Uniform)
                 V = _mm512_mul_pd(_mm512_mul_pd(Fm, r2), _mm512_mul_pd(z, _mm512_mul_pd(twoMuIri, ld(irs))));
-            else
+            else {
                 V = _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(F, r2), _mm512_mul_pd(z, iri)),
                                   _mm512_fmadd_pd(mui, ld(irs), ld(muIrs)));
+                // Issue 14: times the interface factor s_ij = 1 - ((mu_i - mu_j)/(mu_i + mu_j))^2
+                // (interfaceViscosityFactor; 1 where both are 0).
+                const __m512d muj = ld(mus), sum = _mm512_add_pd(muMat, muj);
+                const __m512d dmu = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(sum, zero, _CMP_GT_OQ),
+                                                        _mm512_sub_pd(muMat, muj), sum);
+                V = _mm512_mul_pd(V, _mm512_fnmadd_pd(dmu, dmu, one));
+            }
             __m512d wdvx = dvx, wdvy = dvy;
             if constexpr (Walls) {
                 // Wall lanes take the wall's extrapolated velocity in the viscous term.
@@ -315,6 +329,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
         pOverRho2_[i] = ps.p[i] * ir * ir;
     }
     const Real* mu = ps.mu.data();
+    const Real viscous = params_.viscousTerm ? 1.0 : 0.0;  // issue 14: off when an implicit step takes it
     const Real* x = ps.x.data();
     const Real* y = ps.y.data();
     const Real* vx = ps.vx.data();
@@ -348,7 +363,8 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
             // Viscosity (Morris 1997): r_ij . grad W = F r^2; wall j uses its extrapolated velocity.
             const Real dvxv = jw ? vxi - wvx[j] : dvx;
             const Real dvyv = jw ? vyi - wvy[j] : dvy;
-            const Real visc = mj * (mui + mu[j]) * F * r2 * iri * invRho_[j] / (r2 + eta2);
+            const Real visc = mj * (mui + mu[j]) * F * r2 * iri * invRho_[j] / (r2 + eta2) *
+                              interfaceViscosityFactor(mui, mu[j]) * viscous;  // issue 14
             axi += pterm * dx + visc * dvxv;
             ayi += pterm * dy + visc * dvyv;
             const RepulsionMonaghan1994& rep = repRow[static_cast<std::size_t>(phase[j])];
@@ -414,6 +430,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
         Real* __restrict drho = ps.drho.data();
         Real* __restrict ax = ps.ax.data();
         Real* __restrict ay = ps.ay.data();
+        const Real viscous = params_.viscousTerm ? 1.0 : 0.0;  // issue 14: off when an implicit step takes it
         std::array<Real, kPhaseCount> gx{}, gy{};
         for (std::size_t a = 0; a < kPhaseCount; ++a)
             if (static_cast<std::int32_t>(a) != kWall) { gx[a] = bodyForce[a].x; gy[a] = bodyForce[a].y; }
@@ -422,7 +439,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
             const Real ir = 1.0 / rho[i];
             oIr[i] = ir;
             oPr[i] = p[i] * ir * ir;
-            oMuIr[i] = mu[i] * ir;
+            oMuIr[i] = mu[i] * ir * viscous;
             drho[i] = 0;
             ax[i] = byPhase(gx, phase[i]);
             ay[i] = byPhase(gy, phase[i]);
@@ -430,7 +447,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     }
     const CubicSpline2D& k = kernel_;
     const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), ps.wvx.data(), ps.wvy.data(),
-                        ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr_.data(), ps.phase.data(),
+                        ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr_.data(), ps.mu.data(), ps.phase.data(),
                         ps.drho.data(), ps.ax.data(), ps.ay.data(),
                         list.cutoff() < k.support() ? list.cutoff() * list.cutoff() : k.support() * k.support(),
                         params_.etaFactor * params_.h * params_.h, k.invH, -3.0 * k.sigma * k.invH * k.invH,
@@ -449,6 +466,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
     // Particles [i0, i1) of one block: runs of one phase and one variant go to one call of the
     // vector loop; the scalar loop takes them one by one.
     const std::int32_t* phase = ps.phase.data();
+    const Real viscousOn = params_.viscousTerm ? 1.0 : 0.0;  // issue 14
     auto block = [&](std::size_t i0, std::size_t i1) {
         for (std::size_t i = i0; i < i1;) {
             const std::uint8_t f = pairFlags_[i];
@@ -459,7 +477,8 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
 #if defined(__AVX512F__)
             static_assert(kWrap == 1 && kRep == 2 && kWalls == 4 && kUniform == 8, "kAvx512Variants' index");
             if (!scalar) {
-                const PairRun run{i, e, list.batches(i), list.batchStarts(), &repRows[a], ps.mu[i], wall};
+                const PairRun run{i, e, list.batches(i), list.batchStarts(), &repRows[a], ps.mu[i] * viscousOn, ps.mu[i],
+                                  wall};
                 kAvx512Variants[f](in, run);
                 i = e;
                 continue;
@@ -468,7 +487,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
             for (; i < e; ++i) {
                 const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], wall ? ps.wvx[i] : ps.vx[i],
                                wall ? ps.wvy[i] : ps.vy[i], ps.mass[i], pOverRho2_[i],
-                               invRho_[i], ps.mu[i], wall, &repRows[a]};
+                               invRho_[i], ps.mu[i] * viscousOn, ps.mu[i], wall, &repRows[a]};
                 Real drho = 0, ax = 0, ay = 0;
                 if (f & kWrap) pairHalfScalar<true>(in, pi, list.batches(i), list.batchCount(i), drho, ax, ay);
                 else pairHalfScalar<false>(in, pi, list.batches(i), list.batchCount(i), drho, ax, ay);

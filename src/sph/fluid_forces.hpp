@@ -4,9 +4,10 @@
 ///
 ///   drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W_ij
 ///   dv_i/dt   = - sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij
-///               + sum_j m_j (mu_i + mu_j) (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2)) (v_i - v_j)
+///               + sum_j m_j mu_ij (r_ij . grad_i W_ij) / (rho_i rho_j (r_ij^2 + 0.01 h^2)) (v_i - v_j)
 ///               + sum_j [repulsion wired for (phase_i, phase_j)]
-/// Wall particles j enter with their Adami 2012 pressure and density, their prescribed velocity
+/// mu_ij = 4 mu_i mu_j / (mu_i + mu_j), the interface viscosity (viscosity_morris1997.hpp; Morris'
+/// mu_i + mu_j for equal viscosities). Wall particles j enter with their Adami 2012 pressure and density, their prescribed velocity
 /// in the continuity equation and their extrapolated velocity (wvx, wvy) in the viscous term.
 /// Only non-wall particles are updated. Over a StripList each pair is visited once (Newton's third
 /// law: i's share summed in registers, j's added to memory) in an order fixed by the list, so
@@ -30,6 +31,9 @@ struct FluidParams {
     Real h = 0;            ///< smoothing length (m); support 2h
     Eos eos{};
     Real etaFactor = 0.01; ///< eta^2 = etaFactor h^2 in the viscous denominator (Morris 1997)
+    /// The pair loop's viscous term (issue 14): false when an implicit step takes it
+    /// (sph/viscous_operator.hpp), so the loop leaves it out (its mu/rho and mu_i are zeroed).
+    bool viscousTerm = true;
     /// repulsion[a][b]: how a particle of phase a is pushed away from particles of phase b
     /// (strength 0: no repulsion). Keep it symmetric for momentum conservation.
     std::array<std::array<RepulsionMonaghan1994, kPhaseCount>, kPhaseCount> repulsion{};

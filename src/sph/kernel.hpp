@@ -37,6 +37,16 @@ struct CubicSpline2D {
         return 0.0;
     }
 
+    /// F(r) for 0 < r < 2h given 1/r, both pieces evaluated and one selected (no branch: for
+    /// loops that are to vectorise, and a division saved where 1/r is known); the same value as
+    /// gradFactor(r) up to round-off.
+    constexpr Real gradFactorInside(Real r, Real invR) const noexcept {
+        const Real q = r * invH, t = 2.0 - q;
+        const Real inner = sigma * invH * invH * (-3.0 + 2.25 * q);
+        const Real outer = -sigma * invH * 0.75 * t * t * invR;
+        return q < 1.0 ? inner : outer;
+    }
+
     /// F(r) = (dW/dr)/r (1/m^4), so that grad_i W_ij = F(r_ij) * (r_i - r_j).
     /// Finite at r -> 0: F(0) = -3 sigma / h^2.
     constexpr Real gradFactor(Real r) const noexcept {

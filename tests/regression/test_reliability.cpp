@@ -163,22 +163,27 @@ TEST(Restart, CorruptTruncatedOrForeignCheckpointsAreRefused) {
 }
 
 TEST(Guards, TimeStepAboveItsLimitStopsWithExit3AndAFrame) {
-    const fs::path dir = scratch("dt");
-    const fs::path log = dir.string() + ".log";
-    EXPECT_EQ(run({"run", kCases + "poiseuille_capillary.toml", "--out", dir.string(), "--set", "time.dt=1e-7",
-                   "--no-plots"},
-                  log),
-              3);
-    EXPECT_NE(slurp(log).find("time step above its stability limit"), std::string::npos) << slurp(log);
-    EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu"));
+    // Explicit viscosity: 1e-7 s is 12 times its viscous limit (8.7 ns); implicit: 5e-7 s is
+    // above the acoustic limit (2.3e-7 s), which then binds.
+    for (const auto& [name, set] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+             {"dt", {"--set", "time.viscosity=explicit", "--set", "time.dt=1e-7"}}, {"dti", {"--set", "time.dt=5e-7"}}}) {
+        const fs::path dir = scratch(name);
+        const fs::path log = dir.string() + ".log";
+        EXPECT_EQ(run(with({"run", kCases + "poiseuille_capillary.toml", "--out", dir.string(), "--no-plots"}, set), log), 3)
+            << name;
+        EXPECT_NE(slurp(log).find("time step above its stability limit"), std::string::npos) << slurp(log);
+        EXPECT_NE(slurp(log).find(name == "dt" ? "viscous" : "cfl"), std::string::npos) << slurp(log);
+        EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu"));
+    }
 }
 
 TEST(Guards, BlowUpStopsWithExit3NamingTheCheckStepAndParticle) {
-    // dt 3.5x the viscous limit, the stability check switched off: the run blows up.
+    // Explicit viscosity at dt 3.5x its viscous limit, the stability check switched off: the run
+    // blows up.
     const fs::path dir = scratch("nan");
     const fs::path log = dir.string() + ".log";
     EXPECT_EQ(run({"run", kCases + "poiseuille_capillary.toml", "--out", dir.string(), "--set", "time.dt=3e-8", "--set",
-                   "time.check_stability=false", "--no-plots"},
+                   "time.check_stability=false", "--set", "time.viscosity=explicit", "--no-plots"},
                   log),
               3);
     const std::string msg = slurp(log);
@@ -187,6 +192,22 @@ TEST(Guards, BlowUpStopsWithExit3NamingTheCheckStepAndParticle) {
     EXPECT_NE(msg.find("particle id "), std::string::npos) << msg;
     EXPECT_TRUE(fs::exists(dir / "failed_state.vtu"));
     EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.vtu")) << "the last good frame stays on disk";
+    EXPECT_NE(slurp(dir / "summary.json").find("unstable"), std::string::npos);
+}
+
+TEST(Guards, ViscousSolveThatDoesNotConvergeStopsWithExit3NamingTheStepAndResidual) {
+    // One conjugate-gradient iteration cannot reach a relative residual of 1e-12 from the warm
+    // start of the first step (it takes ~20 there; docs/validation.md): the run stops.
+    const fs::path dir = scratch("cg");
+    const fs::path log = dir.string() + ".log";
+    EXPECT_EQ(run({"run", kCases + "poiseuille_capillary.toml", "--out", dir.string(), "--set",
+                   "time.viscosity_max_iterations=1", "--set", "time.viscosity_tolerance=1e-12", "--no-plots"},
+                  log),
+              3);
+    const std::string msg = slurp(log);
+    EXPECT_NE(msg.find("implicit viscous solve did not converge' at step 1,"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("relative residual "), std::string::npos) << msg;
+    EXPECT_TRUE(fs::exists(dir / "failed_state.vtu"));
     EXPECT_NE(slurp(dir / "summary.json").find("unstable"), std::string::npos);
 }
 

@@ -1,0 +1,43 @@
+#pragma once
+/// \file Sums in a fixed order: a vector is cut into chunks of kReductionChunk entries, each
+/// chunk is summed on its own (one thread), and the chunks' sums are added in chunk order. The
+/// result therefore depends on the vector alone, not on the number of threads that computed the
+/// chunks (the thread-count independence of docs/reliability.md extends to the solver).
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace rbcsph::solver {
+
+/// Entries per chunk of a fixed-order sum.
+inline constexpr std::size_t kReductionChunk = 1024;
+/// Vectors shorter than this are reduced by one thread: the chunks are the same, so the result
+/// is too; only the fork/join cost is saved.
+inline constexpr std::size_t kParallelMinEntries = 1 << 15;
+
+/// sum_k a_k b_k in the fixed order above.
+Real dot(std::span<const Real> a, std::span<const Real> b);
+
+/// Per-chunk partial sums of f(k) over k in [0, n), then added in chunk order. f must be pure.
+/// `partials` is scratch (resized). The building block of dot() and of the solver's fused loops.
+template <class F>
+Real chunkedSum(std::size_t n, F&& f, std::vector<Real>& partials) {
+    const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
+    partials.assign(chunks, 0.0);
+    Real* part = partials.data();
+#pragma omp parallel for schedule(static) if (n >= kParallelMinEntries)
+    for (std::size_t c = 0; c < chunks; ++c) {
+        const std::size_t k0 = c * kReductionChunk;
+        const std::size_t k1 = k0 + kReductionChunk < n ? k0 + kReductionChunk : n;
+        Real s = 0;
+        for (std::size_t k = k0; k < k1; ++k) s += f(k);
+        part[c] = s;
+    }
+    Real total = 0;
+    for (std::size_t c = 0; c < chunks; ++c) total += part[c];
+    return total;
+}
+
+}  // namespace rbcsph::solver
