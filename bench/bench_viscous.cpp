@@ -46,8 +46,8 @@ void BM_ViscousApply(benchmark::State& st) {
     std::vector<Real> x(op.size()), y(op.size());
     const auto& ps = p.s->particles();
     for (std::size_t i = 0; i < ps.size(); ++i) {
-        x[i] = ps.vx[i];
-        x[ps.size() + i] = ps.vy[i];
+        x[2 * i] = ps.vx[i];
+        x[2 * i + 1] = ps.vy[i];
     }
     for (auto _ : st) {
         op.apply(x, y);

@@ -32,7 +32,7 @@ long long sitesInside(const RegionSpec& r, const ChannelCase& ch) {
 void readFluidKeys(io::Config& cfg, const ChannelCase&, FluidsSpec& f) {
     using io::Bounds;
     f.viscosity = cfg.string("time.viscosity", "implicit", {"explicit", "implicit"});
-    f.tolerance = cfg.real("time.viscosity_tolerance", 1e-6, {0.0, 1.0, true, true});
+    f.tolerance = cfg.real("time.viscosity_tolerance", 1e-5, {0.0, 1.0, true, true});
     f.maxIterations = static_cast<int>(cfg.integer("time.viscosity_max_iterations", 500, 1, 1'000'000));
     const std::size_t n = cfg.tableCount("region");
     f.regions.clear();

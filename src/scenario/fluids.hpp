@@ -27,7 +27,7 @@ struct RegionSpec {
 struct FluidsSpec {
     std::vector<RegionSpec> regions;
     std::string viscosity = "implicit";  ///< time.viscosity: "explicit" or "implicit"
-    Real tolerance = 1e-6;               ///< time.viscosity_tolerance: relative residual of the solve
+    Real tolerance = 1e-5;               ///< time.viscosity_tolerance: relative residual of the solve
     int maxIterations = 500;             ///< time.viscosity_max_iterations
     bool implicit() const noexcept { return viscosity == "implicit"; }
 };

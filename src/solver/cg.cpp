@@ -1,5 +1,6 @@
 #include "solver/cg.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -71,7 +72,8 @@ CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, c
         a += rk * rk;
         c += rk * zk;
     });
-    const Real tol2 = settings.tolerance * settings.tolerance * bb;
+    const Real tol2 = std::max(settings.tolerance * settings.tolerance * bb,
+                               settings.absoluteResidual * settings.absoluteResidual);
     while (!(rr <= tol2)) {
         if (st.iterations >= settings.maxIterations || !std::isfinite(rr)) break;
         A.apply(w.p, w.q);

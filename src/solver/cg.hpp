@@ -5,8 +5,8 @@
 /// dot product and norm is a fixed-order sum (reduction.hpp), so the iterates, the iteration
 /// count and the residual do not depend on the thread count.
 ///
-/// Stopping rule: ||b - A x||_2 <= tolerance ||b||_2 (the true residual of the recurrence,
-/// relative to the right-hand side). b = 0 gives x = 0 at once.
+/// Stopping rule: ||r||_2 <= max(tolerance ||b||_2, absoluteResidual), r = b - A x by the
+/// recurrence (the true residual to round-off). b = 0 gives x = 0 at once.
 #include <span>
 #include <vector>
 
@@ -16,8 +16,11 @@
 namespace rbcsph::solver {
 
 struct CgSettings {
-    Real tolerance = 1e-6;    ///< relative residual ||r|| / ||b|| to reach
+    Real tolerance = 1e-5;    ///< relative residual ||r|| / ||b|| to reach
     int maxIterations = 500;  ///< give up (converged = false) after this many products
+    /// Also stop once ||r|| <= absoluteResidual (0: never): a floor for a right-hand side that
+    /// is round-off, whose relative reduction would chase noise.
+    Real absoluteResidual = 0;
 };
 
 struct CgStats {

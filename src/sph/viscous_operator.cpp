@@ -13,6 +13,7 @@ namespace rbcsph::sph {
 
 namespace {
 constexpr auto kWallPhase = static_cast<std::int32_t>(Phase::Wall);
+constexpr Real kAbsoluteFloor = 1e-9;
 
 /// init(i) for every i in [0, n), then row(i) for every particle, blocks of the list's strips
 /// coloured: even blocks at the same time, then odd ones, each block's rows in index order
@@ -78,8 +79,6 @@ void ViscousOperator::refreshCandidates(const ParticleSet& ps, const neighbor::S
     }
     candStart_[n] = static_cast<std::uint32_t>(cand_.size());
     wallCandStart_[n] = static_cast<std::uint32_t>(wallCand_.size());
-    col_.resize(cand_.size());
-    w_.resize(cand_.size());
     candW_.resize(cand_.size());
     wallW_.resize(wallCand_.size());
     blockWork_.resize(list.blockCount());
@@ -99,10 +98,9 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
     n_ = n;
     list_ = &list;
     diag_.resize(n);
-    wallRhs_.resize(2 * n);
+    wallRhs_.assign(2 * n, 0.0);
     wall_.resize(n);
     invRho_.resize(n);
-    rowEnd_.resize(n);
     for (auto* v : {&sumW_, &sumVx_, &sumVy_}) v->resize(n);
     const Real rc = list.cutoff() < kernel.support() ? list.cutoff() : kernel.support();
     const Real rc2 = rc * rc;
@@ -119,8 +117,7 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
     const Real* vy = ps.vy.data();
     const std::int32_t* phase = ps.phase.data();
     Real* diag = diag_.data();
-    Real* rhsX = wallRhs_.data();
-    Real* rhsY = wallRhs_.data() + n;
+    Real* rhs = wallRhs_.data();  // interleaved: x and y of particle i at 2i, 2i + 1
     Real* sW = sumW_.data();
     Real* sVx = sumVx_.data();
     Real* sVy = sumVy_.data();
@@ -135,8 +132,6 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
         std::uint8_t* __restrict wl = wall_.data();
         Real* __restrict irw = invRho_.data();
         Real* __restrict dg = diag;
-        Real* __restrict bx = rhsX;
-        Real* __restrict by = rhsY;
         Real* __restrict s0 = sW;
         Real* __restrict s1 = sVx;
         Real* __restrict s2 = sVy;
@@ -146,7 +141,6 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
             wl[i] = wall ? 1 : 0;
             irw[i] = 1.0 / rho[i];
             dg[i] = wall ? 1.0 : ms[i];
-            bx[i] = by[i] = 0;
             s0[i] = s1[i] = s2[i] = 0;
         }
     }
@@ -186,27 +180,20 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
             cw[k] = valid ? w : 0.0;
         }
     }
-    // Pass 1b (rows, coloured): the diagonal, the fluid pairs in reach packed for the product,
-    // the fluid-wall weights and each wall's kernel sums of the lagged fluid velocities.
+    // Pass 1b (rows, coloured): the diagonal, the fluid-wall weights and each wall's kernel sums
+    // of the lagged fluid velocities. (The fluid candidates are ~99 % pairs in reach: the
+    // product reads candW_ as it is, zeros included.)
     auto weights = [&](std::size_t i) {
         const bool wi = wallOf[i] != 0;
         const Real invLx = list.nearEdge(i) ? invLxImage : 0.0;
-        rowEnd_[i] = candStart_[i];  // a wall row stores no pairs
         if (!wi) {
-            const std::uint32_t c0 = candStart_[i], c1 = candStart_[i + 1];
             Real di = 0;
-            std::uint32_t slot = c0;
-            for (std::uint32_t k = c0; k < c1; ++k) {  // packed without branches
-                const std::uint32_t j = cand_[k];
+            for (std::uint32_t k = candStart_[i]; k < candStart_[i + 1]; ++k) {
                 const Real w = candW_[k];
                 di += w;
-                diag[j] += w;
-                col_[slot] = j;
-                w_[slot] = w;
-                slot += w != 0 ? 1 : 0;
+                diag[cand_[k]] += w;
             }
             diag[i] += di;
-            rowEnd_[i] = slot;
         }
         Real dw = 0, swi = 0, svxi = 0, svyi = 0;
         for (std::uint32_t k = wallCandStart_[i]; k < wallCandStart_[i + 1]; ++k) {
@@ -264,16 +251,16 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
             const Real cx = wallW_[k] * (2.0 * vx[wl] - sVx[wl] + own * lagVx[f]);
             const Real cy = wallW_[k] * (2.0 * vy[wl] - sVy[wl] + own * lagVy[f]);
             if (wi) {
-                rhsX[j] += cx;
-                rhsY[j] += cy;
+                rhs[2 * j] += cx;
+                rhs[2 * j + 1] += cy;
             } else {
                 bx += cx;
                 by += cy;
             }
         }
         if (!wi) {
-            rhsX[i] += bx;
-            rhsY[i] += by;
+            rhs[2 * i] += bx;
+            rhs[2 * i + 1] += by;
         }
     };
     colouredRows(list, blockWork_, n, [](std::size_t) {}, walls);
@@ -283,56 +270,48 @@ void ViscousOperator::apply(std::span<const Real> xs, std::span<Real> ys) {
     RBCSPH_CHECK_EQ(xs.size(), 2 * n_);
     RBCSPH_CHECK_EQ(ys.size(), 2 * n_);
     const std::size_t n = n_;
-    const Real* __restrict xx = xs.data();
-    const Real* __restrict xy = xs.data() + n;
-    Real* __restrict yx = ys.data();
-    Real* __restrict yy = ys.data() + n;
+    const Real* __restrict x = xs.data();
+    Real* __restrict y = ys.data();
     const Real* __restrict diag = diag_.data();
-    const std::uint32_t* __restrict col = col_.data();
-    const Real* __restrict w = w_.data();
     const std::uint32_t* __restrict start = candStart_.data();
-    const std::uint32_t* __restrict end = rowEnd_.data();
+    const std::uint32_t* __restrict col = cand_.data();
+    const Real* __restrict w = candW_.data();
     const neighbor::StripList& list = *list_;
     auto init = [&](std::size_t i) {
-        yx[i] = diag[i] * xx[i];
-        yy[i] = diag[i] * xy[i];
+        y[2 * i] = diag[i] * x[2 * i];
+        y[2 * i + 1] = diag[i] * x[2 * i + 1];
     };
-    // Row i: y_i -= sum_j w_ij x_j, and y_j -= w_ij x_i for each stored pair (j > i).
+    // Row i: y_i -= sum_j w_ij x_j, and y_j -= w_ij x_i for each pair of the row (j > i).
     auto row = [&](std::size_t i) {
         // Local copies (a pointer captured by reference is reloaded each iteration).
-        const Real* __restrict px = xx;
-        const Real* __restrict py = xy;
-        Real* __restrict qx = yx;
-        Real* __restrict qy = yy;
+        const Real* __restrict px = x;
+        Real* __restrict py = y;
         const std::uint32_t* __restrict cj = col;
         const Real* __restrict wj = w;
-        const Real xi = px[i], yi = py[i];
+        const Real xi = px[2 * i], yi = px[2 * i + 1];
         Real sx = 0, sy = 0;
-        for (std::uint32_t k = start[i]; k < end[i]; ++k) {
+        for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
             const std::uint32_t j = cj[k];
             const Real wk = wj[k];
-            sx += wk * px[j];
-            sy += wk * py[j];
-            qx[j] -= wk * xi;
-            qy[j] -= wk * yi;
+            sx += wk * px[2 * j];
+            sy += wk * px[2 * j + 1];
+            py[2 * j] -= wk * xi;
+            py[2 * j + 1] -= wk * yi;
         }
-        qx[i] -= sx;
-        qy[i] -= sy;
+        py[2 * i] -= sx;
+        py[2 * i + 1] -= sy;
     };
     colouredRows(list, blockWork_, n, init, row);
 }
 
 void ViscousOperator::diagonal(std::span<Real> d) const {
     RBCSPH_CHECK_EQ(d.size(), 2 * n_);
-    for (std::size_t i = 0; i < n_; ++i) {
-        d[i] = diag_[i];
-        d[n_ + i] = diag_[i];
-    }
+    for (std::size_t i = 0; i < n_; ++i) d[2 * i] = d[2 * i + 1] = diag_[i];
 }
 
 std::size_t ViscousOperator::pairCount() const {
     std::size_t c = 0;
-    for (std::size_t i = 0; i < n_; ++i) c += rowEnd_[i] - candStart_[i];
+    for (Real w : candW_) c += w != 0 ? 1 : 0;
     return c;
 }
 
@@ -343,30 +322,48 @@ solver::CgStats ImplicitViscosity::step(ParticleSet& ps, const neighbor::StripLi
     const std::size_t n = ps.size();
     b_.resize(2 * n);
     x_.resize(2 * n);
+    d_.resize(2 * n);
     const std::vector<Real>& wr = op_.wallRhs();
     const Real back = lagged * dt;
+    // v* (the kicks' velocity less the lagged viscous half-kick) into x_, for S v*.
     for (std::size_t i = 0; i < n; ++i) {
         const bool wall = ps.phase[i] == kWallPhase;
-        if (wall) {
-            b_[i] = b_[n + i] = x_[i] = x_[n + i] = 0;
-            continue;
+        const Real vx = wall ? 0.0 : ps.vx[i] - back * ps.avx[i], vy = wall ? 0.0 : ps.vy[i] - back * ps.avy[i];
+        if (!wall) {
+            ps.vx[i] = vx;
+            ps.vy[i] = vy;
         }
-        const Real vx = ps.vx[i] - back * ps.avx[i], vy = ps.vy[i] - back * ps.avy[i];  // v*
-        ps.vx[i] = vx;
-        ps.vy[i] = vy;
-        b_[i] = ps.mass[i] * vx + wr[i];
-        b_[n + i] = ps.mass[i] * vy + wr[n + i];
-        x_[i] = vx + dt * ps.avx[i];
-        x_[n + i] = vy + dt * ps.avy[i];
+        x_[2 * i] = vx;
+        x_[2 * i + 1] = vy;
     }
-    const solver::CgStats st = solver::solveCg(op_, b_, x_, settings, work_);
+    // The system for the viscous increment d = v^{n+1} - v*: S d = b - S v* (= the walls' terms
+    // minus dt M K v*), from the warm start d0 = dt a_v. Its tolerance is relative to that
+    // right-hand side, the size of the step's viscous change (not to m v*, which would let a
+    // slowly relaxing flow stall at an error of tolerance x its relaxation time in steps).
+    sv_.resize(2 * n);
+    op_.apply(x_, sv_);
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool wall = ps.phase[i] == kWallPhase;
+        b_[2 * i] = wall ? 0.0 : ps.mass[i] * x_[2 * i] + wr[2 * i] - sv_[2 * i];
+        b_[2 * i + 1] = wall ? 0.0 : ps.mass[i] * x_[2 * i + 1] + wr[2 * i + 1] - sv_[2 * i + 1];
+        d_[2 * i] = wall ? 0.0 : dt * ps.avx[i];
+        d_[2 * i + 1] = wall ? 0.0 : dt * ps.avy[i];
+    }
+    // The floor: a residual below kAbsoluteFloor ||M v*|| stops the solve even where the
+    // increment's right-hand side is round-off (a steady flow); the error it lets through is at
+    // most that times the flow's relaxation time in steps (~50-250 here), 1e-7 of the flow.
+    Real mv2 = 0;
+    for (std::size_t i = 0; i < n; ++i) mv2 += ps.mass[i] * ps.mass[i] * (x_[2 * i] * x_[2 * i] + x_[2 * i + 1] * x_[2 * i + 1]);
+    solver::CgSettings cg = settings;
+    cg.absoluteResidual = kAbsoluteFloor * std::sqrt(mv2);
+    const solver::CgStats st = solver::solveCg(op_, b_, d_, cg, work_);
     const Real invDt = 1.0 / dt;
     for (std::size_t i = 0; i < n; ++i) {
         if (ps.phase[i] == kWallPhase) continue;
-        ps.avx[i] = (x_[i] - ps.vx[i]) * invDt;
-        ps.avy[i] = (x_[n + i] - ps.vy[i]) * invDt;
-        ps.vx[i] = x_[i];
-        ps.vy[i] = x_[n + i];
+        ps.avx[i] = d_[2 * i] * invDt;
+        ps.avy[i] = d_[2 * i + 1] * invDt;
+        ps.vx[i] += d_[2 * i];
+        ps.vy[i] += d_[2 * i + 1];
     }
     return st;
 }

@@ -13,15 +13,17 @@
 ///   (S v)_i = (m_i + sum_j w_ij) v_i - sum_{j fluid} w_ij v_j,   w_ij = dt m_i m_j k_ij,
 ///   b_i     = m_i v*_i + sum_{j wall} w_ij v~_j,
 ///
-/// solved by Jacobi-preconditioned conjugate gradients (solver/cg.hpp), each velocity component
-/// a block of the one vector [v_x of all particles | v_y of all particles]. Wall particles are
-/// identity rows with b = 0 (their velocity is prescribed; they are not unknowns).
+/// solved by Jacobi-preconditioned conjugate gradients (solver/cg.hpp) on the one vector
+/// (v_x0, v_y0, v_x1, v_y1, ...) (both components of a particle side by side: one cache line).
+/// Wall particles are identity rows with b = 0 (their velocity is prescribed; they are not
+/// unknowns).
 ///
 /// The pair weights w_ij depend only on positions, densities, masses and viscosities, which the
 /// solve does not change: `assemble` computes them once per step over the StripList's half list
-/// (each pair once, in the list's order) and stores the fluid pairs' weights in that order; the
-/// product then reads them (the matrix's off-diagonal entries, kept in the list's own layout; no
-/// general sparse matrix is built). Like FluidForces' pair loop, blocks of 4 strips are
+/// (each pair once, in the list's order: the candidates j > i of each particle, fluid pairs and
+/// fluid-wall pairs apart, listed once per list build) and keeps the fluid pairs' weights in
+/// that order; the product then reads them (the matrix's off-diagonal entries, kept in the
+/// list's own layout; no general sparse matrix is built). Like FluidForces' pair loop, blocks of 4 strips are
 /// processed even ones at the same time, then odd ones, each in index order, so every sum
 /// (the product's, and the solver's fixed-order reductions) has the same order for any thread
 /// count.
@@ -54,13 +56,13 @@ public:
     void assemble(const ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel, Real eta2,
                   Real dt, const Real* lagVx = nullptr, const Real* lagVy = nullptr);
     void setWallCoupling(WallCoupling c) noexcept { wallCoupling_ = c; }
-    /// 2 n: the x components of every particle, then the y components.
+    /// 2 n: (x, y) of particle 0, of particle 1, ...
     std::size_t size() const override { return 2 * n_; }
     void apply(std::span<const Real> x, std::span<Real> y) override;
     void diagonal(std::span<Real> d) const override;
-    /// The walls' part of b: sum_{j wall} w_ij v~_j for each particle (x block, then y block).
+    /// The walls' part of b: sum_{j wall} w_ij v~_j for each particle (x, y of particle i at 2i, 2i + 1).
     const std::vector<Real>& wallRhs() const noexcept { return wallRhs_; }
-    /// Fluid pairs stored by the last assemble (for the benchmarks and tests).
+    /// Fluid pairs in reach at the last assemble (for the benchmarks and tests).
     std::size_t pairCount() const;
     /// Fluid-pair candidates of the half list (for the benchmarks).
     std::size_t candidateCount() const noexcept { return cand_.size(); }
@@ -78,12 +80,9 @@ private:
     std::uint64_t generation_ = ~std::uint64_t{0};
     std::vector<std::uint32_t> candStart_, cand_, candRow_, wallCandStart_, wallCand_;
     std::vector<Real> invLxOf_;
-    // Per assemble: the weights of every candidate, the fluid pairs in reach packed for the
-    // product (row i: [candStart_[i], rowEnd_[i]) of col_, w_).
+    // Per assemble: the weight of every candidate (0 for those out of reach; row i's are
+    // [candStart_[i], candStart_[i + 1])), the product's matrix entries.
     std::vector<Real> candW_, wallW_;
-    std::vector<std::uint32_t> rowEnd_;
-    std::vector<std::uint32_t> col_;
-    std::vector<Real> w_;
     std::vector<Real> sumW_, sumVx_, sumVy_;  ///< walls: sum_f W_wf, then <v>_w
     std::vector<Real> invRho_;
     std::vector<std::size_t> blockWork_;   ///< per block: its fluid candidates + 1 (work shares)
@@ -96,8 +95,9 @@ public:
     /// v <- v^{n+1} for every non-wall particle, avx, avy <- (v^{n+1} - v*)/dt, where
     /// v* = v - lagged dt a_v on entry (a_v: avx, avy of the previous solve; `lagged` the
     /// fraction of it that the caller's kicks already applied, 1/2 in Simulation::step).
-    /// The initial guess is v* + dt a_v, the solution itself for a flow whose viscous
-    /// acceleration does not change.
+    /// Solved for the viscous increment d = v^{n+1} - v*: S d = b - S v*, stopped at a residual
+    /// of `settings.tolerance` times that right-hand side, from d0 = dt a_v (the solution
+    /// itself for a flow whose viscous acceleration does not change).
     /// lagVx, lagVy: the fluid velocities of the walls' extrapolation (null: v on entry).
     solver::CgStats step(ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel, Real eta2,
                          Real dt, const solver::CgSettings& settings, Real lagged = 0, const Real* lagVx = nullptr,
@@ -108,7 +108,7 @@ public:
 private:
     ViscousOperator op_;
     solver::CgWorkspace work_;
-    std::vector<Real> b_, x_;
+    std::vector<Real> b_, x_, d_, sv_;
 };
 
 }  // namespace rbcsph::sph

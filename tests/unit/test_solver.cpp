@@ -120,6 +120,32 @@ TEST(ConjugateGradients, WarmStartZeroRightHandSideAndFailureAreReported) {
     EXPECT_LT(st.residual, 1.0);
 }
 
+TEST(ConjugateGradients, AbsoluteFloorStopsWhereTheRelativeRuleWouldChaseRoundOff) {
+    // CgSettings::absoluteResidual: the solve stops once ||r|| <= max(tol ||b||, floor). A floor
+    // above the initial residual stops it before any iteration (converged, x untouched); a floor
+    // of 0 (the default) leaves the relative rule alone (the same iterates as without it).
+    Tridiagonal A(2000);
+    const auto b = randomVector(2000, 5);
+    solver::CgWorkspace w;
+    std::vector<Real> x(2000, 0.0);
+    solver::CgSettings s{1e-12, 500};
+    s.absoluteResidual = 2 * norm2(b);  // ||b - A 0|| = ||b|| is below it
+    auto st = solver::solveCg(A, b, x, s, w);
+    EXPECT_TRUE(st.converged);
+    EXPECT_EQ(st.iterations, 0);
+    for (Real v : x) ASSERT_EQ(v, 0.0);
+    // A floor of 1e-6 ||b||: stops at a residual between the floor's and the tolerance's, before
+    // the plain 1e-12 solve does.
+    s.absoluteResidual = 1e-6 * norm2(b);
+    st = solver::solveCg(A, b, x, s, w);
+    EXPECT_TRUE(st.converged);
+    EXPECT_LE(st.residual, 1e-6);
+    std::vector<Real> y(2000, 0.0);
+    const auto plain = solver::solveCg(A, b, y, {1e-12, 500}, w);
+    EXPECT_TRUE(plain.converged);
+    EXPECT_LT(st.iterations, plain.iterations);
+}
+
 TEST(FixedOrderSums, DotAndTheSolveDoNotDependOnTheThreadCount) {
     // 300,000 entries (a solve: 40,000): above kParallelMinEntries, so the chunks are summed by
     // several threads. The dot product equals the serial chunk-by-chunk sum bit for bit with 1

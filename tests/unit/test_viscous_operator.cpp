@@ -65,16 +65,16 @@ Real dot(const std::vector<Real>& a, const std::vector<Real>& b) {
     return s;
 }
 
-/// Random vectors of the operator's size with zeros on the walls' rows (what the solver sees:
-/// the walls are identity rows with b = 0).
+/// Random vectors of the operator's size ((x, y) of particle i at 2i, 2i + 1) with zeros on the
+/// walls' rows (what the solver sees: the walls are identity rows with b = 0).
 std::vector<Real> randomFluidVector(const State& s, unsigned seed) {
     std::mt19937 gen(seed);
     std::uniform_real_distribution<Real> u(-1.0, 1.0);
     const std::size_t n = s.ps.size();
     std::vector<Real> v(2 * n);
     for (std::size_t i = 0; i < n; ++i) {
-        v[i] = s.wall(i) ? 0.0 : u(gen);
-        v[n + i] = s.wall(i) ? 0.0 : u(gen);
+        v[2 * i] = s.wall(i) ? 0.0 : u(gen);
+        v[2 * i + 1] = s.wall(i) ? 0.0 : u(gen);
     }
     return v;
 }
@@ -109,7 +109,7 @@ TEST(ViscousOperator, IsSymmetricAndPositiveDefinite) {
         const Real a = dot(x, sy), b = dot(y, sx);
         EXPECT_NEAR(a, b, 1e-12 * (std::fabs(a) + std::fabs(b))) << "seed " << seed;
         Real mass = 0;
-        for (std::size_t i = 0; i < n; ++i) mass += s.ps.mass[i] * (x[i] * x[i] + x[n + i] * x[n + i]);
+        for (std::size_t i = 0; i < n; ++i) mass += s.ps.mass[i] * (x[2 * i] * x[2 * i] + x[2 * i + 1] * x[2 * i + 1]);
         EXPECT_GT(dot(x, sx), mass) << "seed " << seed;
     }
 }
@@ -127,10 +127,10 @@ TEST(ViscousOperator, DiagonalIsTheDiagonalOfTheProduct) {
         e[i] = 1.0;
         op.apply(e, se);
         EXPECT_NEAR(se[i], d[i], 1e-13 * d[i]) << "row " << i;
-        if (s.wall(i % n)) {
+        if (s.wall(i / 2)) {
             EXPECT_EQ(d[i], 1.0) << "a wall row is an identity row";
         } else {
-            EXPECT_GT(d[i], s.ps.mass[i % n]);
+            EXPECT_GT(d[i], s.ps.mass[i / 2]);
         }
     }
 }
@@ -153,8 +153,8 @@ TEST(ViscousOperator, IsTheExplicitPairLoopsLaplacian) {
     const std::size_t n = s.ps.size();
     std::vector<Real> v(2 * n);
     for (std::size_t i = 0; i < n; ++i) {
-        v[i] = s.wall(i) ? 0.0 : s.ps.vx[i];
-        v[n + i] = s.wall(i) ? 0.0 : s.ps.vy[i];
+        v[2 * i] = s.wall(i) ? 0.0 : s.ps.vx[i];
+        v[2 * i + 1] = s.wall(i) ? 0.0 : s.ps.vy[i];
     }
     for (bool scalar : {false, true}) {
         ParticleSet a = s.ps, b = s.ps;
@@ -174,8 +174,8 @@ TEST(ViscousOperator, IsTheExplicitPairLoopsLaplacian) {
             for (std::size_t i = 0; i < n; ++i) {
                 if (s.wall(i)) continue;
                 const Real mi = s.ps.mass[i];
-                const Real axImplicit = (mi * v[i] - sv[i] + op.wallRhs()[i]) / (kDt * mi);
-                const Real ayImplicit = (mi * v[n + i] - sv[n + i] + op.wallRhs()[n + i]) / (kDt * mi);
+                const Real axImplicit = (mi * v[2 * i] - sv[2 * i] + op.wallRhs()[2 * i]) / (kDt * mi);
+                const Real ayImplicit = (mi * v[2 * i + 1] - sv[2 * i + 1] + op.wallRhs()[2 * i + 1]) / (kDt * mi);
                 ASSERT_NEAR(axImplicit, a.ax[i] - b.ax[i], 1e-11 * scale) << "particle " << i << (scalar ? " scalar" : "");
                 ASSERT_NEAR(ayImplicit, a.ay[i] - b.ay[i], 1e-11 * scale) << "particle " << i << (scalar ? " scalar" : "");
             }
