@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 
@@ -56,10 +57,12 @@ void checkFluidKeys(const io::Config& cfg, const ChannelCase& ch, const FluidsSp
         const RegionSpec& r = f.regions[k];
         if (!(r.lo.x < r.hi.x && r.lo.y < r.hi.y))
             cfg.fail(regionKey(k, "hi"), "must be above and to the right of region.lo (an empty box)");
-        if (r.lo.x < -eps || r.lo.y < -eps || r.hi.x > ch.length + eps || r.hi.y > ch.width + eps)
-            cfg.fail(regionKey(k, "hi"), "the region reaches outside the channel [0, domain.length] x [0, "
-                                         "domain.width] = [0, " + std::to_string(ch.length) + "] x [0, " +
-                                             std::to_string(ch.width) + "] m");
+        char box[128];
+        std::snprintf(box, sizeof box, "[0, %.4g] x [0, %.4g] m (domain.length x domain.width)", ch.length, ch.width);
+        if (r.lo.x < -eps || r.lo.y < -eps)
+            cfg.fail(regionKey(k, "lo"), std::string("the region reaches outside the channel ") + box);
+        if (r.hi.x > ch.length + eps || r.hi.y > ch.width + eps)
+            cfg.fail(regionKey(k, "hi"), std::string("the region reaches outside the channel ") + box);
         if (sitesInside(r, ch) == 0)
             cfg.fail(regionKey(k, "lo"), "the region holds no lattice site (sites at (i + 1/2) fluid.spacing)");
         for (std::size_t m = 0; m < k; ++m) {

@@ -245,4 +245,57 @@ TEST(Config, FailNamesTheValueOfAKeyPresentInTheFile) {
 }
 
 }  // namespace
+
+// Issue 14: arrays of tables ([[region]]), read as "region[k].key": counted, each key typed and
+// recorded (the resolved TOML writes them back as [[region]] tables), an unknown key inside one
+// refused with a suggestion, fixed-length number arrays, overrides of a key inside one.
+TEST(Config, ArraysOfTablesAreReadKeyByKeyAndResolvedAsTables) {
+    Config cfg = Config::fromString("[[region]]\nlo = [0, 1.5]\ndensity = 1000\n[[region]]\nlo = [2.0, 3.0]\n"
+                                    "density = 5\n", "t.toml");
+    cfg.applyOverride("region[1].density=7.5");
+    ASSERT_EQ(cfg.tableCount("region"), 2u);
+    EXPECT_EQ(cfg.tableCount("nothing"), 0u);
+    const auto lo0 = cfg.requiredRealArray("region[0].lo", 2);
+    EXPECT_EQ(lo0[0], 0.0);
+    EXPECT_EQ(lo0[1], 1.5);
+    EXPECT_EQ(cfg.real("region[0].density", 1.0, Bounds::positive()), 1000.0);
+    EXPECT_EQ(cfg.real("region[1].density", 1.0, Bounds::positive()), 7.5) << "the override";
+    EXPECT_EQ(cfg.requiredRealArray("region[1].lo", 2)[1], 3.0);
+    EXPECT_EQ(cfg.string("region[1].shape", "box"), "box") << "a default inside a table";
+    cfg.finish();
+    Config back = Config::fromString(cfg.resolvedToml(), "resolved");
+    ASSERT_EQ(back.tableCount("region"), 2u);
+    EXPECT_EQ(back.real("region[1].density", 0.0), 7.5);
+    EXPECT_EQ(back.string("region[1].shape", ""), "box");
+    EXPECT_EQ(back.requiredRealArray("region[0].lo", 2)[1], 1.5);
+}
+
+TEST(Config, ArraysOfTablesRefuseUnknownKeysWrongShapesAndMissingTables) {
+    {
+        Config cfg = Config::fromString("[[region]]\ndensity = 1\nviscosty = 2\n", "t.toml");
+        cfg.tableCount("region");
+        cfg.real("region[0].density", 1.0);
+        cfg.real("region[0].viscosity", 1.0);
+        const std::string msg = userErrorOf([&] { cfg.finish(); });
+        EXPECT_TRUE(contains(msg, "region[0].viscosty")) << msg;
+        EXPECT_TRUE(contains(msg, "did you mean 'region[0].viscosity'")) << msg;
+    }
+    {
+        Config cfg = Config::fromString("region = 5\n", "t.toml");
+        EXPECT_TRUE(contains(userErrorOf([&] { cfg.tableCount("region"); }), "expected tables [[region]]"));
+    }
+    {
+        Config cfg = Config::fromString("[[region]]\nlo = [1, 2, 3]\nhi = [1, \"a\"]\n", "t.toml");
+        cfg.tableCount("region");
+        EXPECT_TRUE(contains(userErrorOf([&] { cfg.requiredRealArray("region[0].lo", 2); }), "an array of 2 numbers"));
+        EXPECT_TRUE(contains(userErrorOf([&] { cfg.requiredRealArray("region[0].hi", 2); }), "an array of 2 numbers"));
+        EXPECT_TRUE(contains(userErrorOf([&] { cfg.requiredRealArray("region[0].mid", 2); }), "missing"));
+    }
+    {
+        Config cfg = Config::fromString("[[region]]\nlo = [1, 2]\n", "t.toml");
+        EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("region[3].density=1"); }), "no table region[3]"));
+        EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("region[x].density=1"); }), "expected section.key"));
+    }
+}
+
 }  // namespace rbcsph::io

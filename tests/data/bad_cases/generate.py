@@ -70,6 +70,14 @@ def drop(prefix, text=BASE):
     return "".join(l for l in text.splitlines(keepends=True) if not l.startswith(prefix))
 
 
+def region(lo="[0.0, 5.0e-4]", hi="[2.5e-4, 1.0e-3]", density="1000.0", viscosity="5.0e-3", shape='"box"',
+           extra=None):
+    """A [[region]] table (the upper half of the base channel unless told), one key left out when None."""
+    keys = [("shape", shape), ("lo", lo), ("hi", hi), ("density", density), ("viscosity", viscosity)]
+    text = "\n[[region]]\n" + "".join(f"{k} = {v}\n" for k, v in keys if v is not None)
+    return text + (extra + "\n" if extra else "")
+
+
 rng = random.Random(20261214)
 garbage = bytes(rng.randrange(256) for _ in range(4096))
 garbage_no_nul = bytes(b if b else 1 for b in garbage)
@@ -189,6 +197,36 @@ CASES = [
     ("unknown_nested_table", add("fluid", "[fluid.extra]\nx = 1"), "fluid.extra.x", "a sub-table"),
     ("unknown_deep_dotted_key", ".".join(f"k{i}" for i in range(300)) + " = 1\n" + BASE, "unknown key",
      "a key 300 tables deep"),
+    # --- fluids of their own (issue 14): [[region]] tables and the viscous step ----------------
+    ("region_zero_viscosity", BASE + region(viscosity="0.0"), "region[0].viscosity", "an inviscid region"),
+    ("region_negative_viscosity", BASE + region(viscosity="-5.0e-3"), "region[0].viscosity",
+     "a negative viscosity"),
+    ("region_zero_density", BASE + region(density="0.0"), "region[0].density", "a massless region"),
+    ("region_negative_density", BASE + region(density="-1000.0"), "region[0].density", "a negative density"),
+    ("region_outside_box", BASE + region(hi="[2.5e-4, 2.0e-3]"), "region[0].hi", "reaching above the channel"),
+    ("region_below_box", BASE + region(lo="[0.0, -1.0e-4]"), "region[0].lo", "reaching below the channel"),
+    ("region_overlap", BASE + region() + region(lo="[0.0, 7.5e-4]", hi="[1.0e-4, 9.0e-4]"), "region[1].lo",
+     "two regions overlapping"),
+    ("region_empty_box", BASE + region(hi="[2.5e-4, 5.0e-4]"), "region[0].hi", "lo = hi along y"),
+    ("region_no_site", BASE + region(hi="[2.5e-4, 5.1e-4]"), "region[0].lo", "a box between lattice rows"),
+    ("region_bad_shape", BASE + region(shape='"circle"'), "region[0].shape", "a shape that does not exist"),
+    ("region_lo_three_numbers", BASE + region(lo="[0.0, 5.0e-4, 0.0]"), "region[0].lo", "a 3D corner"),
+    ("region_lo_string", BASE + region(lo='"0, 5e-4"'), "region[0].lo", "a corner as a string"),
+    ("region_missing_viscosity", BASE + region(viscosity=None), "region[0].viscosity", "required key missing"),
+    ("region_unknown_key", BASE + region(extra="viscosty = 1.0e-3"), "region[0].viscosty",
+     "misspelt key inside a region"),
+    ("region_not_tables", add("fluid", "region = 5").replace("[fluid]\nregion = 5", "[fluid]").replace(
+        "[case]", "region = 5\n\n[case]"), "region", "a number where [[region]] tables belong"),
+    ("viscosity_method_bad", add("time", 'viscosity = "crank-nicolson"'), "time.viscosity",
+     "a viscous step that does not exist"),
+    ("viscosity_tolerance_zero", add("time", "viscosity_tolerance = 0.0"), "time.viscosity_tolerance",
+     "a zero solver tolerance"),
+    ("viscosity_tolerance_negative", add("time", "viscosity_tolerance = -1.0e-6"), "time.viscosity_tolerance",
+     "a negative solver tolerance"),
+    ("viscosity_tolerance_one", add("time", "viscosity_tolerance = 1.0"), "time.viscosity_tolerance",
+     "a tolerance that accepts any guess"),
+    ("viscosity_max_iterations_zero", add("time", "viscosity_max_iterations = 0"), "time.viscosity_max_iterations",
+     "no iteration allowed"),
     # --- values that must not break the one-line message ------------------------------------
     ("multiline_string_value", sub("eos =", 'eos = """lin\near"""'), "fluid.eos", "a value with a newline"),
     ("long_string_value", sub("eos =", 'eos = "' + "x" * 100000 + '"'), "fluid.eos", "a 100 kB value"),
