@@ -10,10 +10,14 @@ CaseSpec parseCase(io::Config& cfg) {
     c.description = cfg.string("case.description", "");
     if (c.kind == "cell") {
         CellsSpec cells;
-        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) {
-            readFluidKeys(cfg, ch, c.fluids);
-            readCellKeys(cfg, ch, cells);
-        });
+        // A cell case shifts its fluid by default (issue 17; "none" is the paper's plain scheme).
+        c.channel = parseChannelCase(
+            cfg,
+            [&](const ChannelCase& ch) {
+                readFluidKeys(cfg, ch, c.fluids);
+                readCellKeys(cfg, ch, cells);
+            },
+            "shifting");
         checkFluidKeys(cfg, c.channel, c.fluids);
         checkCellKeys(cfg, c.channel, cells);
         c.cells = std::move(cells);

@@ -54,7 +54,7 @@ int runCase(const RunOptions& opt) {
     if (ck) restoreSimulation(s, *ck);
     else s.initialise();
 
-    RunOutput out(opt.out, spec.channel.writeFrames, ck);
+    RunOutput out(opt.out, spec.channel.writeFrames, spec.channel.spacing, ck);
     auto observers = makeObservers(scene, membranes, opt.out, ck);
     TimeLoop loop;
     loop.endTime = spec.channel.endTime;
@@ -98,9 +98,20 @@ int runCase(const RunOptions& opt) {
         summary.set("preset", spec.cells->cells.front().preset)
             .set("plasma_particles", static_cast<long long>(scene.count(Phase::Plasma)))
             .set("wall_particles", static_cast<long long>(scene.count(Phase::Wall)))
-            .set("cleared_sites", static_cast<long long>(scene.removed));
+            .set("cleared_sites", static_cast<long long>(scene.removed))
+            .set("sound_speed_choice", scene.soundSpeedAuto ? "auto" : "given")
+            .set("sound_speed_flow_m_per_s", scene.cellSound.flow)
+            .set("sound_speed_membrane_m_per_s", scene.cellSound.membrane)
+            .set("membrane_pressure_jump_Pa", scene.cellSound.pressureJump)
+            .set("flow_stress_Pa", scene.cellSound.flowStress)
+            .set("cell_half_length_m", scene.cells.front().halfLength)
+            .set("membrane_max_curvature_per_m", scene.cells.front().maxCurvature);
     for (const auto& o : observers) o->summarise(s, summary);
-    summary.set("timing", timingJson(s, wall, s.stepCount()));
+    summary.set("regularisation", spec.channel.regularisation)
+        .set("shifts_capped", s.shiftsCapped())
+        .set("volume_density_offset_total_kg_per_m3", s.volumeDensityOffsetTotal())
+        .set("discretisation", out.discretisationJson())
+        .set("timing", timingJson(s, wall, s.stepCount()).set("discretisation_seconds", out.discretisationSeconds()));
     summary.write(opt.out / "summary.json");
     runInfo.set("end_time", io::utcNow());
     runInfo.write(opt.out / "run.json");

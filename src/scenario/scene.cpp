@@ -52,7 +52,12 @@ Scene buildScene(const CaseSpec& spec) {
         s.soundSpeed = integrate::soundSpeedMorris1997(peak, ch.width, nuHi, std::fabs(ch.bodyForce));
         s.params.fluid.eos.c = s.soundSpeed;
     }
-    if (spec.cells) s.cells = placeCells(*spec.cells, ch, s.soundSpeed, s.particles, s.params, s.removed);
+    if (spec.cells) {
+        s.cellSound.value = s.soundSpeed;
+        s.cellSound.automatic = s.soundSpeedAuto;
+        s.cells = placeCells(*spec.cells, ch, s.cellSound, s.particles, s.params, s.removed);
+        s.soundSpeed = s.cellSound.value;
+    }
     // Time step: the viscous limit of the most diffusive material (not binding when the viscous
     // step is implicit), and the membrane springs'.
     Real nuMax = 0;
@@ -133,11 +138,13 @@ std::string describeScene(const Scene& s) {
     std::snprintf(b, sizeof b,
                   "rbcsph: cell: %zu membrane, %zu cytoplasm, %zu plasma, %zu wall particles (%zu lattice sites "
                   "cleared); cytoplasm fills %.4g um^2 of the %.4g um^2 enclosed\n"
-                  "rbcsph: c = %.4g m/s (%s); dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g%s, force %.3g, membrane "
-                  "%.3g s\n",
+                  "rbcsph: c = %.4g m/s (%s; flow %.3g, membrane %.3g m/s for its jump tau a kappa = %.3g Pa); "
+                  "regularisation %s\n"
+                  "rbcsph: dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g%s, force %.3g, membrane %.3g s\n",
                   s.count(Phase::Membrane), cyto, s.count(Phase::Plasma), s.count(Phase::Wall), s.removed,
-                  filled * 1e12, enclosed * 1e12, s.soundSpeed, speed, s.params.dt, s.dtChoice.c_str(), s.limits.cfl,
-                  s.limits.viscous, implicitNote, s.limits.force, membraneLimit);
+                  filled * 1e12, enclosed * 1e12, s.soundSpeed, s.soundSpeedAuto ? "auto" : "given", s.cellSound.flow,
+                  s.cellSound.membrane, s.cellSound.pressureJump, s.spec.channel.regularisation.c_str(), s.params.dt,
+                  s.dtChoice.c_str(), s.limits.cfl, s.limits.viscous, implicitNote, s.limits.force, membraneLimit);
     return b;
 }
 

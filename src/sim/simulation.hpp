@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,8 +17,10 @@
 #include "core/timers.hpp"
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
+#include "simd/target.hpp"
 #include "solver/cg.hpp"
 #include "sph/fluid_forces.hpp"
+#include "sph/shifting_sun2017.hpp"
 #include "sph/viscous_operator.hpp"
 
 namespace rbcsph::sim {
@@ -46,6 +49,12 @@ struct SimulationParams {
     /// x), or stay in place and carry it as the surface velocity of a body that slides along
     /// itself (a spinning circle, walls of any shape).
     bool wallsMove = true;
+    /// The SIMD target of the vector kernels (one of simd::availableTargets(); 0: the
+    /// process-wide choice, simd::chosenTarget(): the best one, or RBCSPH_SIMD's).
+    simd::Target simdTarget = 0;
+    /// Particle shifting (Sun et al. 2017; sph/shifting_sun2017.hpp), every shifting.interval
+    /// steps; none: the paper's plain scheme.
+    std::optional<sph::ShiftingParams> shifting;
     /// The viscous term: explicit (the library's default) or implicit; the solver's tolerance
     /// and iteration limit for the implicit step.
     ViscousStep viscousStep = ViscousStep::Explicit;
@@ -65,6 +74,9 @@ public:
     Simulation(SimulationParams params, ParticleSet initial);
 
     void addForceTerm(std::unique_ptr<ForceTerm> term);
+    /// Run the vector kernels on SIMD target t from the next step on (one of
+    /// simd::availableTargets(); 0: the process-wide choice). Tests compare targets with it.
+    void setSimdTarget(simd::Target t);
     const std::vector<std::unique_ptr<ForceTerm>>& forceTerms() const noexcept { return terms_; }
     /// Compute pressures, wall states and accelerations of the initial state (a^0).
     void initialise();
@@ -84,6 +96,15 @@ public:
     const neighbor::StripList& neighbours() const noexcept { return list_; }
     /// Neighbour-list builds so far (the first one in initialise()).
     long long neighbourBuilds() const noexcept { return rebuilds_; }
+    /// Shifts limited by their cap so far (sph::ShiftingParams::maxShift), and the sum of the
+    /// volume constraint's density offsets (kg/m^3): for the summary, kept in checkpoints
+    /// (setShiftingTotals).
+    long long shiftsCapped() const noexcept { return shiftsCapped_; }
+    Real volumeDensityOffsetTotal() const noexcept { return densityOffsetTotal_; }
+    void setShiftingTotals(long long capped, Real densityOffset) noexcept {
+        shiftsCapped_ = capped;
+        densityOffsetTotal_ = densityOffset;
+    }
     const Timers& timers() const noexcept { return timers_; }
     Timers& timers() noexcept { return timers_; }
     /// The neighbour ranges are state: the positions they were built from go into checkpoints,
@@ -111,10 +132,13 @@ public:
 private:
     void computeForces();
     void rebuildNeighbours();
+    /// The fluid's and the walls' caches of a new list (serial), after each build.
+    void prepareCaches();
     /// The implicit viscous step (throws InstabilityError when the solve does not converge).
     void solveViscosity();
-    /// a += a_v of the last solve (avx, avy), before the first kick.
-    void addLaggedViscousAcceleration();
+    /// a += a_v of the last solve (avx, avy) and v^n kept (vStartX_, vStartY_) for particles
+    /// [begin, end), before the first kick (vStartX_, vStartY_ sized first).
+    void addLaggedViscousAcceleration(std::size_t begin, std::size_t end);
 
     SimulationParams params_;
     ParticleSet ps_;
@@ -127,14 +151,21 @@ private:
     solver::CgStats lastViscous_{};
     std::vector<Real> vStartX_, vStartY_;  ///< v^n during a step (scratch: v at the step's start)
     ViscousSolveTotals viscousTotals_{};
+    std::optional<sph::ShiftingSun2017> shifting_;  ///< scratch sums only: no state
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
     Timers timers_;
-    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tViscosity_, tGuards_;
+    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tViscosity_, tGuards_,
+        tRegularisation_;
+    long long shiftsCapped_ = 0;
+    Real densityOffsetTotal_ = 0;
     Real time_ = 0;
     long long step_ = 0;
     long long rebuilds_ = 0;
     bool rebuildRequested_ = true;
+    /// The pair loop's per-particle quantities (FluidForces) are those of the particles' current
+    /// order, so the step may update them in the drift's pass.
+    bool cachesCurrent_ = false;
 };
 
 }  // namespace rbcsph::sim

@@ -1,6 +1,6 @@
 // The cell metrics (analysis::CellTracker::measure). The wrong-side count
 // (CellMetrics::wrongSide), which the guard 'fluid crossed the membrane' of the cell case
-// stops on (scenario/cell_case.cpp): a crafted state with known offenders, the cell straddling
+// stops on (scenario/cells.cpp): a crafted state with known offenders, the cell straddling
 // the periodic seam so that the minimum image is exercised too; the count is exact (an
 // integer): no tolerance. The axes: those of the enclosed area, whatever the point spacing.
 #include <gtest/gtest.h>
