@@ -24,7 +24,7 @@ template <class Init, class Row>
 void colouredRows(const neighbor::StripList& list, const std::vector<std::size_t>& work, std::size_t n, Init&& init,
                   Row&& row) {
     const std::size_t blocks = list.blockCount();
-#pragma omp parallel if (n >= kParallelMinParticles)
+#pragma omp parallel if (n >= kViscousParallelMinParticles)
     {
         std::size_t t = 0, nt = 1;
 #if defined(_OPENMP)
@@ -135,7 +135,7 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
         Real* __restrict s0 = sW;
         Real* __restrict s1 = sVx;
         Real* __restrict s2 = sVy;
-#pragma omp parallel for simd schedule(static) if (n >= kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) if (n >= kViscousParallelMinParticles)
         for (std::size_t i = 0; i < n; ++i) {
             const bool wall = ph[i] == kWallPhase;
             wl[i] = wall ? 1 : 0;
@@ -162,7 +162,7 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
         Real* __restrict cw = candW_.data();
         const CubicSpline2D kern = kernel;
         const Real safe2 = kern.h * kern.h, period = lx, cut2 = rc2, e2 = eta2, step = dt;
-#pragma omp parallel for simd schedule(static) if (K >= 8 * kParallelMinParticles)
+#pragma omp parallel for simd schedule(static) if (K >= 8 * kViscousParallelMinParticles)
         for (std::size_t k = 0; k < K; ++k) {
             const std::uint32_t i = ci[k], j = cj[k];
             Real dx = xs[i] - xs[j];

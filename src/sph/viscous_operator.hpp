@@ -39,6 +39,15 @@
 
 namespace rbcsph::sph {
 
+/// The operator's loops (assemble, product) run on several threads only from this many
+/// particles on, 8 times FluidForces' kParallelMinParticles: a solve has a few products per
+/// step, each with three synchronisations (init, two colours), and on the shared 2-core
+/// development machine (load ~6) the shear case (2,416 particles) spent 26.0 s in the solve on
+/// two threads against 4.4 s on one (5,190 steps). The solver's own sums go parallel at the
+/// same size (solver::kParallelMinEntries = 2 x this). Results do not depend on it: every sum
+/// has the same order on any number of threads.
+inline constexpr std::size_t kViscousParallelMinParticles = 8 * kParallelMinParticles;
+
 /// How a fluid-wall pair w_fw (v_f - v~_w), v~_w = 2 v_w - <v>_w, enters the system (the wall
 /// average <v>_w is lagged: taken from the velocities given to assemble):
 ///   Lagged:        w_fw on the diagonal, w_fw (2 v_w - <v>_w) in b;

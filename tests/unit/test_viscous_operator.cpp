@@ -6,6 +6,7 @@
 // walls moving at +-2 mm/s, three materials of viscosity 1, 5 and 1 mPa s (a contrast across two
 // interfaces) and particles across the periodic seam.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 
 #include "boundary/wall_adami2012.hpp"
 #include "neighbor/strip_list.hpp"
+#include "solver/reduction.hpp"
 #include "sph/fluid_forces.hpp"
 #include "sph/viscosity_morris1997.hpp"
 #include "sph/viscous_operator.hpp"
@@ -28,16 +30,17 @@ constexpr Real kDt = 1e-7;  // ~12 times the explicit viscous limit of the 5 mPa
 /// A jittered lattice (jitter 0.3 dx) in a 10 dx periodic channel, 3 wall rows per side, bands of
 /// plasma (1 mPa s), a 5 mPa s fluid and a third material, random velocities, densities within 2 %.
 struct State {
-    Box box{0.0, 10 * kDx, -3 * kDx, 23 * kDx};
+    Box box;
     ParticleSet ps;
     sph::FluidParams fp;
     neighbor::StripList list;
-    State() {
+    /// `columns` lattice columns along x (10: 260 particles).
+    explicit State(int columns = 10) : box{0.0, columns * kDx, -3 * kDx, 23 * kDx} {
         std::mt19937 gen(11);
         std::uniform_real_distribution<Real> jit(-0.3 * kDx, 0.3 * kDx), uv(-1e-3, 1e-3), ur(-0.02, 0.02);
         std::int64_t id = 0;
         for (int r = 0; r < 26; ++r)
-            for (int c = 0; c < 10; ++c) {
+            for (int c = 0; c < columns; ++c) {
                 const bool wall = r < 3 || r >= 23;
                 const Phase ph = wall ? Phase::Wall : r < 9 ? Phase::Plasma : r < 12 ? Phase::Membrane
                                                           : r < 18 ? Phase::Cytoplasm : Phase::Plasma;
@@ -249,4 +252,32 @@ TEST(ImplicitViscosity, SolveConservesMomentumAndItsWarmStartIsItsFixedPoint) {
     const auto st2 = visc.step(again, s.list, sph::CubicSpline2D(s.fp.h), s.eta2(), kDt, {1e-8, 1000});
     EXPECT_TRUE(st2.converged);
     EXPECT_EQ(st2.iterations, 0);
+}
+
+TEST(ImplicitViscosity, StepIsBitIdenticalOnOneAndTwoThreads) {
+    // Above kViscousParallelMinParticles the assemble and the products run on the threads (the
+    // blocks of strips in two colours, each block's rows in index order) and the solver's sums
+    // too (solver::kParallelMinEntries): the velocities, accelerations, iteration count and
+    // residual of one step must be the same bits on 1 and 2 threads (issue 14: results
+    // independent of the thread count). 26 x 640 = 16,640 particles.
+    State s(640);
+    ASSERT_GE(s.ps.size(), sph::kViscousParallelMinParticles);
+    ASSERT_GE(2 * s.ps.size(), solver::kParallelMinEntries);
+    const int before = omp_get_max_threads();
+    ParticleSet out[2];
+    solver::CgStats st[2];
+    for (int t : {1, 2}) {
+        omp_set_num_threads(t);
+        ParticleSet ps = s.ps;
+        sph::ImplicitViscosity visc;
+        st[t - 1] = visc.step(ps, s.list, sph::CubicSpline2D(s.fp.h), s.eta2(), kDt, {1e-8, 1000});
+        out[t - 1] = ps;
+    }
+    omp_set_num_threads(before);
+    ASSERT_TRUE(st[0].converged);
+    EXPECT_GT(st[0].iterations, 3);
+    EXPECT_EQ(st[0].iterations, st[1].iterations);
+    EXPECT_EQ(st[0].residual, st[1].residual);
+    EXPECT_TRUE(out[0].vx == out[1].vx && out[0].vy == out[1].vy) << "velocities differ between 1 and 2 threads";
+    EXPECT_TRUE(out[0].avx == out[1].avx && out[0].avy == out[1].avy) << "accelerations differ";
 }
