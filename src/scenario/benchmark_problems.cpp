@@ -28,13 +28,22 @@ BuiltChannel buildLammpsPoiseuille(int nx, int ny) {
     return b;
 }
 
-std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile) {
+std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile,
+                                                    const std::vector<std::string>& overrides) {
     // The benchmarks' cell problems keep the explicit viscous step that their history was
     // measured with (docs/performance.md); the implicit step is timed by whole runs
     // (docs/validation.md, issue 14).
-    Scene scene = buildScene(Case::fromFile(caseFile, {"time.viscosity=explicit"}).spec());
+    std::vector<std::string> all{"time.viscosity=explicit"};
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    Scene scene = buildScene(Case::fromFile(caseFile, all).spec());
     ParticleSet particles = std::move(scene.particles);
     return makeSimulation(scene, std::move(particles));
+}
+
+std::unique_ptr<sim::Simulation> makeVesselProblem(const std::string& name, const std::filesystem::path& casesDir) {
+    if (name == "stenosis") return makeCellSimulation(casesDir / "stenosis.toml");
+    if (name == "stenosis-flat") return makeCellSimulation(casesDir / "stenosis.toml", {"wall[0].severity=0"});
+    return nullptr;
 }
 
 }  // namespace rbcsph::scenario

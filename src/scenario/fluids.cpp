@@ -40,10 +40,8 @@ void readFluidKeys(io::Config& cfg, const ChannelCase&, FluidsSpec& f) {
     for (std::size_t k = 0; k < n; ++k) {
         RegionSpec r;
         r.shape = cfg.string(regionKey(k, "shape"), "box", {"box"});
-        const auto lo = cfg.requiredRealArray(regionKey(k, "lo"), 2);
-        const auto hi = cfg.requiredRealArray(regionKey(k, "hi"), 2);
-        r.lo = {lo[0], lo[1]};
-        r.hi = {hi[0], hi[1]};
+        r.lo = cfg.requiredVec2(regionKey(k, "lo"));
+        r.hi = cfg.requiredVec2(regionKey(k, "hi"));
         r.density = cfg.requiredReal(regionKey(k, "density"), Bounds::positive());
         r.viscosity = cfg.requiredReal(regionKey(k, "viscosity"), Bounds::positive());
         f.regions.push_back(r);

@@ -2,6 +2,7 @@
 /// "auto", command-line overrides, unknown keys with suggestions, and the one-line message
 /// "FILE: KEY = VALUE: what was expected" (issue 2, item 3).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -244,58 +245,90 @@ TEST(Config, FailNamesTheValueOfAKeyPresentInTheFile) {
               "f.toml: time.dt = 2.0: must not exceed time.end");
 }
 
+
+TEST(Config, ArraysOfTablesPointsAndPaths) {
+    // [[wall]] tables (issue 12): their keys are "wall[i].name"; a point is [x, y]; a file name
+    // is taken relative to the case file and recorded absolute.
+    const auto dir = std::filesystem::temp_directory_path() / ("rbcsph_config_walls_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    {
+        std::ofstream(dir / "case.toml") << "[[wall]]\nshape = \"circle\"\ncentre = [1, 2.5]\n\n"
+                                            "[[wall]]\nshape = \"polygon\"\nfile = \"outline.csv\"\n";
+    }
+    Config cfg = Config::fromFile(dir / "case.toml");
+    ASSERT_EQ(cfg.tableCount("wall"), 2u);
+    EXPECT_EQ(cfg.tableCount("nothing"), 0u);
+    EXPECT_EQ(cfg.string("wall[0].shape", ""), "circle");
+    const Vec2 c = cfg.requiredVec2("wall[0].centre");
+    EXPECT_EQ(c, (Vec2{1.0, 2.5}));
+    EXPECT_EQ(cfg.string("wall[1].shape", ""), "polygon");
+    EXPECT_EQ(cfg.requiredPath("wall[1].file"), (std::filesystem::absolute(dir) / "outline.csv").lexically_normal());
+    cfg.finish();
+    // The resolved configuration holds the tables again, with the absolute path, and reads back.
+    Config again = Config::fromString(cfg.resolvedToml(), "resolved");
+    ASSERT_EQ(again.tableCount("wall"), 2u);
+    EXPECT_EQ(again.requiredVec2("wall[0].centre"), c);
+    EXPECT_EQ(again.requiredPath("wall[1].file"), (std::filesystem::absolute(dir) / "outline.csv").lexically_normal());
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Config, ArraysOfTablesRefuseWhatIsWrong) {
+    Config bad = Config::fromString("[[wall]]\ncentre = [1, 2, 3]\n", "w.toml");
+    EXPECT_TRUE(contains(userErrorOf([&] { bad.requiredVec2("wall[0].centre"); }),
+                         "w.toml: wall[0].centre = [1, 2, 3]: expected an array of two numbers [x, y]"));
+    Config cfg = Config::fromString("[[wall]]\nshape = \"circle\"\nradus = 1.0\n", "w.toml");
+    cfg.string("wall[0].shape", "");
+    cfg.real("wall[0].radius", 1.0);
+    const std::string unknown = userErrorOf([&] { cfg.finish(); });
+    EXPECT_TRUE(contains(unknown, "wall[0].radus")) << unknown;
+    EXPECT_TRUE(contains(unknown, "did you mean 'wall[0].radius'")) << unknown;
+    Config table = Config::fromString("[wall]\nshape = \"circle\"\n", "t.toml");
+    EXPECT_TRUE(contains(userErrorOf([&] { table.tableCount("wall"); }), "expected [[wall]] tables"));
+    // A misspelt [[walls]] is not silently ignored (its keys are unknown).
+    Config typo = Config::fromString("[[walls]]\nshape = \"circle\"\n", "t.toml");
+    EXPECT_EQ(typo.tableCount("wall"), 0u);
+    EXPECT_TRUE(contains(userErrorOf([&] { typo.finish(); }), "walls[0].shape"));
+}
+
+TEST(Config, OverridesAddressExistingTablesOnly) {
+    Config cfg = Config::fromString("[[wall]]\nseverity = 0.4\n", "o.toml");
+    cfg.applyOverride("wall[0].severity=0");
+    EXPECT_EQ(cfg.real("wall[0].severity", 1.0), 0.0);
+    EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("wall[3].severity=0"); }),
+                         "is not one of the case's [[wall]] tables"));
+    EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("wall.severity[0]=0"); }), "expected section.key=value"));
+}
+
 }  // namespace
 
-// Issue 14: arrays of tables ([[region]]), read as "region[k].key": counted, each key typed and
-// recorded (the resolved TOML writes them back as [[region]] tables), an unknown key inside one
-// refused with a suggestion, fixed-length number arrays, overrides of a key inside one.
-TEST(Config, ArraysOfTablesAreReadKeyByKeyAndResolvedAsTables) {
+// Issue 14: [[region]] tables through the same arrays-of-tables reading as [[wall]] (issue 12):
+// counted, each key typed, an override of a key inside one, the resolved TOML writing them back
+// as [[region]] tables, an unknown key inside one refused with a suggestion.
+TEST(Config, RegionTablesAreReadOverriddenAndResolved) {
     Config cfg = Config::fromString("[[region]]\nlo = [0, 1.5]\ndensity = 1000\n[[region]]\nlo = [2.0, 3.0]\n"
                                     "density = 5\n", "t.toml");
     cfg.applyOverride("region[1].density=7.5");
     ASSERT_EQ(cfg.tableCount("region"), 2u);
-    EXPECT_EQ(cfg.tableCount("nothing"), 0u);
-    const auto lo0 = cfg.requiredRealArray("region[0].lo", 2);
-    EXPECT_EQ(lo0[0], 0.0);
-    EXPECT_EQ(lo0[1], 1.5);
+    EXPECT_EQ(cfg.requiredVec2("region[0].lo"), (Vec2{0.0, 1.5}));
     EXPECT_EQ(cfg.real("region[0].density", 1.0, Bounds::positive()), 1000.0);
     EXPECT_EQ(cfg.real("region[1].density", 1.0, Bounds::positive()), 7.5) << "the override";
-    EXPECT_EQ(cfg.requiredRealArray("region[1].lo", 2)[1], 3.0);
+    EXPECT_EQ(cfg.requiredVec2("region[1].lo").y, 3.0);
     EXPECT_EQ(cfg.string("region[1].shape", "box"), "box") << "a default inside a table";
     cfg.finish();
     Config back = Config::fromString(cfg.resolvedToml(), "resolved");
     ASSERT_EQ(back.tableCount("region"), 2u);
     EXPECT_EQ(back.real("region[1].density", 0.0), 7.5);
     EXPECT_EQ(back.string("region[1].shape", ""), "box");
-    EXPECT_EQ(back.requiredRealArray("region[0].lo", 2)[1], 1.5);
-}
-
-TEST(Config, ArraysOfTablesRefuseUnknownKeysWrongShapesAndMissingTables) {
-    {
-        Config cfg = Config::fromString("[[region]]\ndensity = 1\nviscosty = 2\n", "t.toml");
-        cfg.tableCount("region");
-        cfg.real("region[0].density", 1.0);
-        cfg.real("region[0].viscosity", 1.0);
-        const std::string msg = userErrorOf([&] { cfg.finish(); });
-        EXPECT_TRUE(contains(msg, "region[0].viscosty")) << msg;
-        EXPECT_TRUE(contains(msg, "did you mean 'region[0].viscosity'")) << msg;
-    }
-    {
-        Config cfg = Config::fromString("region = 5\n", "t.toml");
-        EXPECT_TRUE(contains(userErrorOf([&] { cfg.tableCount("region"); }), "expected tables [[region]]"));
-    }
-    {
-        Config cfg = Config::fromString("[[region]]\nlo = [1, 2, 3]\nhi = [1, \"a\"]\n", "t.toml");
-        cfg.tableCount("region");
-        EXPECT_TRUE(contains(userErrorOf([&] { cfg.requiredRealArray("region[0].lo", 2); }), "an array of 2 numbers"));
-        EXPECT_TRUE(contains(userErrorOf([&] { cfg.requiredRealArray("region[0].hi", 2); }), "an array of 2 numbers"));
-        EXPECT_TRUE(contains(userErrorOf([&] { cfg.requiredRealArray("region[0].mid", 2); }), "missing"));
-    }
-    {
-        Config cfg = Config::fromString("[[region]]\nlo = [1, 2]\n", "t.toml");
-        EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("region[3].density=1"); }), "no table region[3]"));
-        EXPECT_TRUE(contains(userErrorOf([&] { cfg.applyOverride("region[x].density=1"); }), "expected section.key"));
-    }
+    EXPECT_EQ(back.requiredVec2("region[0].lo").y, 1.5);
+    Config typo = Config::fromString("[[region]]\ndensity = 1\nviscosty = 2\n", "t.toml");
+    typo.tableCount("region");
+    typo.real("region[0].density", 1.0);
+    typo.real("region[0].viscosity", 1.0);
+    const std::string msg = userErrorOf([&] { typo.finish(); });
+    EXPECT_TRUE(contains(msg, "region[0].viscosty")) << msg;
+    EXPECT_TRUE(contains(msg, "did you mean 'region[0].viscosity'")) << msg;
+    Config notTables = Config::fromString("region = 5\n", "t.toml");
+    EXPECT_TRUE(contains(userErrorOf([&] { notTables.tableCount("region"); }), "expected [[region]] tables"));
 }
 
 }  // namespace rbcsph::io

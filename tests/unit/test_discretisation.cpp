@@ -123,6 +123,27 @@ TEST(Discretisation, AClosedBoxWalledOnFourSidesIsMeasuredWithoutAChannel) {
     EXPECT_GE(q.emptyDisc, kHalfDiagonal - analysis::kEmptyDiscTolerance);
 }
 
+TEST(Discretisation, TheEmptyInsideOfASolidCircleIsNotFluid) {
+    // A closed box of fluid around a solid circle laid as Taylor-Couette's inner cylinder is:
+    // three rings of wall sites (2 dx < r <= 5 dx from the centre) and nothing inside r = 2 dx.
+    // Every point of that inside is nearer a wall particle than any fluid one, so it is not the
+    // fluid region, and the lattice's disc dx/sqrt 2 is still the largest. (Before the squares
+    // there were discarded as all-wall, the search split the band within the cutoff of the
+    // walls without end: gigabytes in a second on cases/taylor_couette.toml.)
+    Lattice l(24, 24, true);
+    std::vector<std::size_t> inside;
+    for (std::size_t k = 0; k < l.ps.size(); ++k) {
+        const Real r = std::hypot(l.ps.x[k] - 12 * kDx, l.ps.y[k] - 12 * kDx);
+        if (r <= 2 * kDx) inside.push_back(k);
+        else if (r <= 5 * kDx) l.ps.phase[k] = static_cast<std::int32_t>(Phase::Wall);
+    }
+    l.remove(inside);
+    const auto q = l.measure();
+    EXPECT_LE(q.emptyDisc, kHalfDiagonal + 1e-12);
+    EXPECT_GE(q.emptyDisc, kHalfDiagonal - analysis::kEmptyDiscTolerance);
+    EXPECT_NEAR(q.nnMin, 1.0, 1e-12);
+}
+
 TEST(Discretisation, AHoleOfOneSiteIsADiscOfOneSpacing) {
     Lattice l(20, 15);
     l.remove({l.site(10, 7)});
