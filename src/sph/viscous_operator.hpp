@@ -23,7 +23,7 @@
 /// (each pair once, in the list's order: the candidates j > i of each particle, fluid pairs and
 /// fluid-wall pairs apart, listed once per list build) and keeps the fluid pairs' weights in
 /// that order; the product then reads them (the matrix's off-diagonal entries, kept in the
-/// list's own layout; no general sparse matrix is built). Like FluidForces' pair loop, blocks of 4 strips are
+/// list's own layout; no general sparse matrix is built). Like FluidForces' pair loop, blocks of strips are
 /// processed even ones at the same time, then odd ones, each in index order, so every sum
 /// (the product's, and the solver's fixed-order reductions) has the same order for any thread
 /// count.
