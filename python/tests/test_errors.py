@@ -32,8 +32,10 @@ def test_bad_input_is_an_input_error_with_the_programs_message(rbcsph, tmp_path)
 
 
 def test_a_tripped_guard_carries_check_step_and_particle(rbcsph, tmp_path):
-    # Ten times the stable step with the check off: the density guard trips within a few steps.
-    unstable = dict(POISEUILLE_SHORT, **{"time.dt": 2e-3, "time.check_stability": False})
+    # Ten times the explicit viscous step's limit with the check off: the guard trips within a
+    # few steps (the implicit viscous step, the default, is stable there).
+    unstable = dict(POISEUILLE_SHORT, **{"time.dt": 2e-3, "time.check_stability": False,
+                                         "time.viscosity": "explicit"})
     r = run_cli("run", POISEUILLE, "--out", tmp_path / "cli", *sets(unstable), "--no-plots", check=False)
     assert r.returncode == 3
     with pytest.raises(rbcsph.InstabilityError) as e:

@@ -143,7 +143,14 @@ Checkpoint readCheckpoint(const std::filesystem::path& file) {
     auto expectName = [&](std::string_view want) {
         if (r.str() != want) r.fail("field '" + std::string(want) + "' missing or out of order");
     };
-    for (const auto& f : ParticleSet::realFields()) { expectName(f.name); c.particles.*f.member = r.vec<Real>(); }
+    for (const auto& f : ParticleSet::realFields()) {
+        if (version < 3 && (f.name == "avx" || f.name == "avy")) {  // not in versions 1 and 2
+            (c.particles.*f.member).assign(n, 0.0);
+            continue;
+        }
+        expectName(f.name);
+        c.particles.*f.member = r.vec<Real>();
+    }
     for (const auto& f : ParticleSet::intFields()) { expectName(f.name); c.particles.*f.member = r.vec<std::int32_t>(); }
     for (const auto& f : ParticleSet::idFields()) { expectName(f.name); c.particles.*f.member = r.vec<std::int64_t>(); }
     for (const auto& f : ParticleSet::realFields())

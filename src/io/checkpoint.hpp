@@ -19,7 +19,10 @@
 
 namespace rbcsph::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+/// 1: the first format; 2: named texts after the arrays (the resolved case of a Python
+/// checkpoint); 3: the particle table gained avx, avy (the implicit viscous step's warm start;
+/// read as 0 from older files, which no implicit step wrote).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 /// The oldest version readCheckpoint reads.
 inline constexpr std::uint32_t kCheckpointOldestVersion = 1;
 

@@ -30,7 +30,12 @@ BuiltChannel buildLammpsPoiseuille(int nx, int ny) {
 
 std::unique_ptr<sim::Simulation> makeCellSimulation(const std::filesystem::path& caseFile,
                                                     const std::vector<std::string>& overrides) {
-    Scene scene = buildScene(Case::fromFile(caseFile, overrides).spec());
+    // The benchmarks' cell problems keep the explicit viscous step that their history was
+    // measured with (docs/performance.md); the implicit step is timed by whole runs
+    // (docs/validation.md, issue 14).
+    std::vector<std::string> all{"time.viscosity=explicit"};
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    Scene scene = buildScene(Case::fromFile(caseFile, all).spec());
     ParticleSet particles = std::move(scene.particles);
     return makeSimulation(scene, std::move(particles));
 }

@@ -11,11 +11,19 @@ CaseSpec parseCase(io::Config& cfg) {
     if (c.kind == "cell") {
         CellsSpec cells;
         // A cell case shifts its fluid by default (issue 17; "none" is the paper's plain scheme).
-        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readCellKeys(cfg, ch, cells); }, "shifting");
+        c.channel = parseChannelCase(
+            cfg,
+            [&](const ChannelCase& ch) {
+                readFluidKeys(cfg, ch, c.fluids);
+                readCellKeys(cfg, ch, cells);
+            },
+            "shifting");
+        checkFluidKeys(cfg, c.channel, c.fluids);
         checkCellKeys(cfg, c.channel, cells);
         c.cells = std::move(cells);
     } else {
-        c.channel = parseChannelCase(cfg);
+        c.channel = parseChannelCase(cfg, [&](const ChannelCase& ch) { readFluidKeys(cfg, ch, c.fluids); });
+        checkFluidKeys(cfg, c.channel, c.fluids);
     }
     return c;
 }

@@ -109,9 +109,15 @@ FlatChannel plateChannel(const ChannelCase& c);
 /// one (profile.csv) and the errors in summary.json.
 class ChannelProfiles final : public RunObserver {
 public:
+    /// The reference profile v(y, t) (m/s).
+    using Reference = std::function<Real(Real y, Real t)>;
     /// `at`: where each bin is compared with the series (BinAt::Centre for lattice rows).
     ChannelProfiles(const ChannelCase& c, const FlatChannel& f, int bins, const std::filesystem::path& dir,
                     const io::Checkpoint* resume, analysis::BinAt at = analysis::BinAt::Centre);
+    /// Against another reference and its peak speed (layers of fluids, issue 14: their steady
+    /// profile at every t).
+    ChannelProfiles(const ChannelCase& c, const FlatChannel& f, int bins, const std::filesystem::path& dir,
+                    const io::Checkpoint* resume, analysis::BinAt at, Reference reference, Real peak);
     void frame(const sim::Simulation& s) override;
     void finish(const sim::Simulation& s) override;
     void save(io::Checkpoint& c) const override;
@@ -121,6 +127,7 @@ public:
 private:
     const ChannelCase& c_;
     FlatChannel f_;
+    Reference reference_;
     int bins_;
     analysis::BinAt at_;
     std::filesystem::path dir_;

@@ -30,6 +30,9 @@ std::vector<io::CsvColumn> seriesColumns() {
                                  {"density_error_mean", "1"},
                                  {"momentum_x", "kg/s"},
                                  {"momentum_y", "kg/s"},
+                                 // issue 14: the frame's step's implicit viscous solve
+                                 {"viscous_iterations", "1"},
+                                 {"viscous_residual", "1"},
                                  {"nn_min", "dx"},
                                  {"nn_p1", "dx"},
                                  {"nn_median", "dx"},
@@ -164,12 +167,18 @@ void saveSimulation(const sim::Simulation& s, io::Checkpoint& c) {
     c.particles = s.particles();
     c.extra["sim.neighbour_x"] = s.neighbourBuildX();
     c.extra["sim.neighbour_y"] = s.neighbourBuildY();
+    const sim::ViscousSolveTotals& vt = s.viscousTotals();
+    c.extra["sim.viscous_totals"] = {static_cast<Real>(vt.solves), static_cast<Real>(vt.iterations),
+                                     static_cast<Real>(vt.maxIterations), vt.maxResidual};
     c.extra["sim.shifting"] = {static_cast<Real>(s.shiftsCapped()), s.volumeDensityOffsetTotal()};
 }
 
 void restoreSimulation(sim::Simulation& s, const io::Checkpoint& c) {
     s.setClock(c.time, c.step);
     s.restoreNeighbours(checkpointArray(c, "sim.neighbour_x"), checkpointArray(c, "sim.neighbour_y"));
+    const auto& v = checkpointArray(c, "sim.viscous_totals");
+    s.setViscousTotals({static_cast<long long>(v.at(0)), static_cast<long long>(v.at(1)), static_cast<int>(v.at(2)),
+                        v.at(3)});
     const auto& shifting = checkpointArray(c, "sim.shifting");
     s.setShiftingTotals(static_cast<long long>(shifting.at(0)), shifting.at(1));
 }
@@ -255,11 +264,13 @@ void RunOutput::series(const sim::Simulation& s) {
         py += ps.mass[i] * ps.vy[i];
         ++nf;
     }
+    const solver::CgStats& vs = s.lastViscousSolve();
     const auto t0 = std::chrono::steady_clock::now();
     const analysis::DiscretisationQuality q = analysis::measureDiscretisation(ps, s.cells(), spacing_);
     measureSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<Real> row{s.time(), static_cast<Real>(s.stepCount()), ke, vmax, emax,
-                          nf ? esum / static_cast<Real>(nf) : 0.0, px, py, q.nnMin, q.nnP1, q.nnMedian, q.emptyDisc};
+                          nf ? esum / static_cast<Real>(nf) : 0.0, px, py, static_cast<Real>(vs.iterations), vs.residual,
+                          q.nnMin, q.nnP1, q.nnMedian, q.emptyDisc};
     for (const auto& d : q.density) row.insert(row.end(), {d.p99, d.max, d.mean});
     csv_->row(row);
     csv_->flush();

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "analysis/analytic.hpp"
 #include "core/error.hpp"
 #include "scenario/suspension.hpp"
 #include "scenario/wall_outputs.hpp"
@@ -44,30 +45,39 @@ Scene buildScene(const CaseSpec& spec) {
     s.soundSpeedAuto = b.soundSpeedAuto;
     s.limits = b.limits;
     s.dtChoice = b.dtChoice;
-    if (!spec.cells) {
-        countPhases(s);
-        return s;
-    }
-
     const ChannelCase& ch = spec.channel;
-    s.cellSound.value = s.soundSpeed;
-    s.cellSound.automatic = s.soundSpeedAuto;
-    if (spec.cells->population) {
-        // The fluid's area: its lattice sites before the cells (dx^2 each).
-        std::size_t sites = 0;
-        for (std::size_t i = 0; i < s.particles.size(); ++i) sites += s.particles.phaseOf(i) != Phase::Wall;
-        s.fluidArea = static_cast<Real>(sites) * ch.spacing * ch.spacing;
-        s.spec.cells->cells = populateCells(*spec.cells, ch, s.params.box, s.fluidArea, s.hematocrit);
+    // The fluids (issue 14): regions of other fluids on the lattice, the viscous step. With
+    // regions, "auto" sound speed takes the most viscous fluid's nu and the least viscous one's
+    // peak speed (Morris 1997's criterion, bounded from above).
+    applyFluids(spec.fluids, ch, s.particles, s.params);
+    if (!spec.fluids.regions.empty() && s.soundSpeedAuto) {
+        const auto [nuLo, nuHi] = kinematicViscosityRange(spec.fluids, ch);
+        const Real peak = analysis::channelPeakSpeed(ch.bodyForce, ch.bottomVelocity, ch.topVelocity, nuLo, ch.width);
+        s.soundSpeed = integrate::soundSpeedMorris1997(peak, ch.width, nuHi, std::fabs(ch.bodyForce));
+        s.params.fluid.eos.c = s.soundSpeed;
     }
-    s.cells = placeCells(*s.spec.cells, ch, s.cellSound, s.particles, s.params, s.removed);
-    s.soundSpeed = s.cellSound.value;
-    const CellsSpec& cs = *s.spec.cells;
-    s.contact = {cs.contactAuto ? s.soundSpeed * s.soundSpeed : cs.contactStrength, cs.contactCutoffOverDx * ch.spacing};
-    // Time step: the viscous limit of the most diffusive material, and the membrane springs'.
+    if (spec.cells) {
+        s.cellSound.value = s.soundSpeed;
+        s.cellSound.automatic = s.soundSpeedAuto;
+        if (spec.cells->population) {
+            // The fluid's area: its lattice sites before the cells (dx^2 each).
+            std::size_t sites = 0;
+            for (std::size_t i = 0; i < s.particles.size(); ++i) sites += s.particles.phaseOf(i) != Phase::Wall;
+            s.fluidArea = static_cast<Real>(sites) * ch.spacing * ch.spacing;
+            s.spec.cells->cells = populateCells(*spec.cells, ch, s.params.box, s.fluidArea, s.hematocrit);
+        }
+        s.cells = placeCells(*s.spec.cells, ch, s.cellSound, s.particles, s.params, s.removed);
+        s.soundSpeed = s.cellSound.value;
+        const CellsSpec& cs = *s.spec.cells;
+        s.contact = {cs.contactAuto ? s.soundSpeed * s.soundSpeed : cs.contactStrength, cs.contactCutoffOverDx * ch.spacing};
+    }
+    // Time step: the viscous limit of the most diffusive material (not binding when the viscous
+    // step is implicit), and the membrane springs'.
     Real nuMax = 0;
     for (std::size_t i = 0; i < s.particles.size(); ++i)
         if (s.particles.phaseOf(i) != Phase::Wall) nuMax = std::max(nuMax, s.particles.mu[i] / s.particles.rho0[i]);
     s.limits = integrate::timeStepLimits(s.params.fluid.h, s.soundSpeed, nuMax, std::fabs(ch.bodyForce));
+    s.limits.viscousImplicit = spec.fluids.implicit();
     auto& p = s.params;
     if (ch.dt) {
         p.dt = *ch.dt;
@@ -101,7 +111,15 @@ std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
     const ChannelCase& ch = scene.spec.channel;
     if (!scene.walls) {
         if (!scene.spec.cells) {
-            obs.push_back(std::make_unique<ChannelProfiles>(ch, plateChannel(ch), scene.across, dir, resume));
+            if (scene.spec.fluids.regions.empty()) {
+                obs.push_back(std::make_unique<ChannelProfiles>(ch, plateChannel(ch), scene.across, dir, resume));
+            } else if (const auto layers = layeredChannel(scene.spec.fluids, ch)) {
+                // Layers of fluids: their steady profile is the reference at every frame.
+                const analysis::LayeredChannel lc = *layers;
+                obs.push_back(std::make_unique<ChannelProfiles>(
+                    ch, plateChannel(ch), scene.across, dir, resume, analysis::BinAt::Centre,
+                    [lc](Real y, Real) { return lc.velocity(y); }, lc.peakSpeed()));
+            }
             return obs;
         }
     } else {
@@ -129,24 +147,25 @@ std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
 std::string describeScene(const Scene& s) {
     char b[768];
     const char* speed = s.soundSpeedAuto ? "auto, Morris 1997" : "given";
+    const char* implicitNote = s.limits.viscousImplicit ? " (implicit viscous step: not binding)" : "";
     if (s.cells.empty() && s.walls) {
         std::snprintf(b, sizeof b,
                       "rbcsph: vessel: %zu fluid particles (%d x %d lattice, %s box), %zu wall particles (%s layout, %d "
                       "layers, %zu bodies); widest passage %.4g m, h = %.4g m, c = %.4g m/s (%s)\n"
-                      "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s, force %.3g s\n",
+                      "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s%s, force %.3g s\n",
                       s.count(Phase::Plasma), s.along, s.across, s.params.box.periodic ? "periodic" : "closed",
                       s.count(Phase::Wall), geometry::wallLayoutName(s.spec.channel.bodies->layout), s.wallLayers,
                       s.walls->size(), s.gap, s.params.fluid.h, s.soundSpeed, speed, s.params.dt, s.dtChoice.c_str(),
-                      s.limits.cfl, s.limits.viscous, s.limits.force);
+                      s.limits.cfl, s.limits.viscous, implicitNote, s.limits.force);
         return b;
     }
     if (s.cells.empty()) {
         std::snprintf(b, sizeof b,
                       "rbcsph: channel %d x %d fluid particles + %d wall layers per side (%zu particles), "
                       "h = %.4g m, c = %.4g m/s (%s)\n"
-                      "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s, force %.3g s\n",
+                      "rbcsph: dt = %.4g s, %s; limits: cfl %.3g s, viscous %.3g s%s, force %.3g s\n",
                       s.along, s.across, s.wallLayers, s.count(Phase::Plasma) + s.count(Phase::Wall), s.params.fluid.h, s.soundSpeed, speed,
-                      s.params.dt, s.dtChoice.c_str(), s.limits.cfl, s.limits.viscous, s.limits.force);
+                      s.params.dt, s.dtChoice.c_str(), s.limits.cfl, s.limits.viscous, implicitNote, s.limits.force);
         return b;
     }
     std::size_t cyto = 0;
@@ -162,11 +181,11 @@ std::string describeScene(const Scene& s) {
                   "cleared); cytoplasm fills %.4g um^2 of the %.4g um^2 enclosed\n"
                   "rbcsph: c = %.4g m/s (%s; flow %.3g, membrane %.3g m/s for its jump tau a kappa = %.3g Pa); "
                   "regularisation %s\n"
-                  "rbcsph: dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g, force %.3g, membrane %.3g s\n",
+                  "rbcsph: dt = %.4g s, %s; limits: cfl %.3g, viscous %.3g%s, force %.3g, membrane %.3g s\n",
                   s.count(Phase::Membrane), cyto, s.count(Phase::Plasma), s.count(Phase::Wall), s.removed,
                   filled * 1e12, enclosed * 1e12, s.soundSpeed, s.soundSpeedAuto ? "auto" : "given", s.cellSound.flow,
                   s.cellSound.membrane, s.cellSound.pressureJump, s.spec.channel.regularisation.c_str(), s.params.dt,
-                  s.dtChoice.c_str(), s.limits.cfl, s.limits.viscous, s.limits.force, membraneLimit);
+                  s.dtChoice.c_str(), s.limits.cfl, s.limits.viscous, implicitNote, s.limits.force, membraneLimit);
     return b;
 }
 

@@ -18,8 +18,17 @@
 
 namespace rbcsph::sim {
 
+namespace {
+/// The parameters as the simulation uses them: with the implicit viscous step the pair loop
+/// leaves the viscous term out (issue 14).
+SimulationParams prepared(SimulationParams p) {
+    if (p.viscousStep == ViscousStep::Implicit) p.fluid.viscousTerm = false;
+    return p;
+}
+}  // namespace
+
 Simulation::Simulation(SimulationParams params, ParticleSet initial)
-    : params_(params), ps_(std::move(initial)), fluid_(params.fluid, params.simdTarget),
+    : params_(prepared(params)), ps_(std::move(initial)), fluid_(params_.fluid, params_.simdTarget),
       walls_(fluid_.target()) {
     params_.simdTarget = fluid_.target();
     RBCSPH_CHECK_GT(params_.dt, 0.0);
@@ -36,6 +45,7 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
     tFluid_ = timers_.slot("fluid");
     tTerms_ = timers_.slot("membrane+coupling");
     tIntegrate_ = timers_.slot("integration");
+    tViscosity_ = timers_.slot("viscosity");
     tGuards_ = timers_.slot("guards");
     tRegularisation_ = timers_.slot("regularisation");
     if (params_.shifting) shifting_.emplace(*params_.shifting, fluid_.kernel());
@@ -91,6 +101,15 @@ void Simulation::step() {
     // chunk while it is in cache, once the list's caches exist (they are redone after a
     // rebuild, which reorders the particles).
     const bool prepareNow = listFits && cachesCurrent_;
+    // Implicit viscosity (issue 14): the first kick, which sets the drift's velocity, takes the
+    // last solve's viscous acceleration with the explicit one (docs/equations.md 7.1), so that
+    // the particles drift with v^n where the two balance; the solve takes it out again. v^n is
+    // kept for the walls' extrapolation in the solve.
+    const bool implicitViscosity = params_.viscousStep == ViscousStep::Implicit;
+    if (implicitViscosity) {
+        vStartX_.resize(n);
+        vStartY_.resize(n);
+    }
     const integrate::StateScreen screen = guardScreen();
     const long long nextStep = step_ + 1;
     const bool rebuildDue = rebuildRequested_ || (params_.reorderInterval > 0 && nextStep % params_.reorderInterval == 0);
@@ -116,12 +135,14 @@ void Simulation::step() {
     // rebuild when due (one thread); the pair loop in two colours of blocks, the walls of each
     // pair of blocks updated in the first; the force terms (one thread); the second kick with
     // its screen. Five synchronisations a step (six with force terms), the region's start and
-    // end included: each costs ~2 us on the development machine.
+    // end included: each costs ~2 us on the development machine. The implicit viscous solve
+    // follows the region (its products and sums have parallel loops of their own).
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
 #pragma omp for schedule(static) reduction(max : moved2)
         for (std::size_t c = 0; c < chunks; ++c) {
             const std::size_t b = c * simd::kChunk, e = std::min(n, b + simd::kChunk);
+            if (implicitViscosity) addLaggedViscousAcceleration(b, e);
             moved2 = std::max(moved2, integrate::kickDriftRange(ps_, kick, b, e, target));
             if (prepareNow) fluid_.prepareRange(ps_, params_.bodyForce, true, b, e);
         }
@@ -178,6 +199,10 @@ void Simulation::step() {
         ScopedTimer t(timers_, tGuards_);
         if (bad != 0) checkGuards();  // NaN != 0 too
     }
+    if (implicitViscosity) {
+        ScopedTimer t(timers_, tViscosity_);
+        solveViscosity();
+    }
     // Regularisation: the fluid particles shifted on the list the forces used (valid here); the
     // next drift measures the shift with its own displacement since the list's build.
     if (shifting_ && shifting_->due(step_)) {
@@ -186,6 +211,43 @@ void Simulation::step() {
         shiftsCapped_ += static_cast<long long>(r.capped);
         densityOffsetTotal_ += r.densityOffset;
     }
+}
+
+void Simulation::addLaggedViscousAcceleration(std::size_t begin, std::size_t end) {
+    Real* __restrict ax = ps_.ax.data();
+    Real* __restrict ay = ps_.ay.data();
+    Real* __restrict vx0 = vStartX_.data();
+    Real* __restrict vy0 = vStartY_.data();
+    const Real* __restrict vx = ps_.vx.data();
+    const Real* __restrict vy = ps_.vy.data();
+    const Real* __restrict avx = ps_.avx.data();
+    const Real* __restrict avy = ps_.avy.data();
+#pragma omp simd
+    for (std::size_t i = begin; i < end; ++i) {  // walls' avx, avy stay 0
+        ax[i] += avx[i];
+        ay[i] += avy[i];
+        vx0[i] = vx[i];
+        vy0[i] = vy[i];
+    }
+}
+
+void Simulation::solveViscosity() {
+    const sph::FluidParams& fp = fluid_.params();
+    lastViscous_ = viscous_.step(ps_, list_, fluid_.kernel(), fp.etaFactor * fp.h * fp.h, params_.dt,
+                                 params_.viscousSolver, 0.5, vStartX_.data(), vStartY_.data());
+    ++viscousTotals_.solves;
+    viscousTotals_.iterations += lastViscous_.iterations;
+    viscousTotals_.maxIterations = std::max(viscousTotals_.maxIterations, lastViscous_.iterations);
+    viscousTotals_.maxResidual = std::max(viscousTotals_.maxResidual, lastViscous_.residual);
+    if (lastViscous_.converged) return;
+    std::ostringstream os;
+    os.precision(4);
+    os << "guard 'implicit viscous solve did not converge' at step " << step_ << ", t = " << time_
+       << " s: relative residual " << lastViscous_.residual << " after " << lastViscous_.iterations
+       << " conjugate-gradient iterations (tolerance " << params_.viscousSolver.tolerance << ", limit "
+       << params_.viscousSolver.maxIterations
+       << "); reduce time.dt, raise time.viscosity_max_iterations or check the case";
+    throw InstabilityError(os.str());
 }
 
 integrate::StateScreen Simulation::guardScreen() const {
@@ -216,7 +278,17 @@ void Simulation::prepareCaches() {
 void Simulation::rebuildNeighbours() {
     const Real cutoff = fluid_.kernel().support();
     const Real skin = params_.skinFraction * cutoff;
-    ps_.permute(list_.sortOrder(params_.box, cutoff, skin, ps_.x, ps_.y));
+    const std::vector<std::uint32_t> order = list_.sortOrder(params_.box, cutoff, skin, ps_.x, ps_.y);
+    ps_.permute(order);
+    if (vStartX_.size() == ps_.size()) {  // the step's copy of v^n follows its particles
+        std::vector<Real> tx(ps_.size()), ty(ps_.size());
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            tx[k] = vStartX_[order[k]];
+            ty[k] = vStartY_[order[k]];
+        }
+        vStartX_.swap(tx);
+        vStartY_.swap(ty);
+    }
     for (std::size_t i = 0; i < ps_.size(); ++i)
         indexOfId_[static_cast<std::size_t>(ps_.id[i])] = static_cast<std::uint32_t>(i);
     list_.build(params_.box, cutoff, skin, ps_.x, ps_.y);

@@ -18,10 +18,18 @@
 #include "neighbor/cell_list.hpp"
 #include "neighbor/strip_list.hpp"
 #include "simd/target.hpp"
+#include "solver/cg.hpp"
 #include "sph/fluid_forces.hpp"
 #include "sph/shifting_sun2017.hpp"
+#include "sph/viscous_operator.hpp"
 
 namespace rbcsph::sim {
+
+/// How the viscous term is integrated (issue 14; docs/equations.md section 7.1).
+enum class ViscousStep {
+    Explicit,  ///< in the pair loop, with the kicks (dt below 0.125 h^2/nu)
+    Implicit   ///< backward Euler after the second kick, by conjugate gradients (sph/viscous_operator.hpp)
+};
 
 struct SimulationParams {
     Box box{};
@@ -47,6 +55,18 @@ struct SimulationParams {
     /// Particle shifting (Sun et al. 2017; sph/shifting_sun2017.hpp), every shifting.interval
     /// steps; none: the paper's plain scheme.
     std::optional<sph::ShiftingParams> shifting;
+    /// The viscous term: explicit (the library's default) or implicit; the solver's tolerance
+    /// and iteration limit for the implicit step.
+    ViscousStep viscousStep = ViscousStep::Explicit;
+    solver::CgSettings viscousSolver{};
+};
+
+/// The implicit viscous step's solves over a run (summary.json; kept in checkpoints).
+struct ViscousSolveTotals {
+    long long solves = 0;
+    long long iterations = 0;
+    int maxIterations = 0;
+    Real maxResidual = 0;
 };
 
 class Simulation {
@@ -96,6 +116,11 @@ public:
     void restoreNeighbours(const std::vector<Real>& x0, const std::vector<Real>& y0);
     /// Restore time and step count (checkpoint restart).
     void setClock(Real time, long long step) { time_ = time; step_ = step; }
+    /// The last implicit viscous solve (zeros before the first and with the explicit step).
+    const solver::CgStats& lastViscousSolve() const noexcept { return lastViscous_; }
+    /// Over the run so far; restored from a checkpoint with setViscousTotals.
+    const ViscousSolveTotals& viscousTotals() const noexcept { return viscousTotals_; }
+    void setViscousTotals(const ViscousSolveTotals& t) noexcept { viscousTotals_ = t; }
 
     /// Throw InstabilityError naming the check, step, time and particle id if the state is
     /// unphysical: NaN/Inf, a particle outside the box (along y, or along x after a jump
@@ -109,6 +134,11 @@ private:
     void rebuildNeighbours();
     /// The fluid's and the walls' caches of a new list (serial), after each build.
     void prepareCaches();
+    /// The implicit viscous step (throws InstabilityError when the solve does not converge).
+    void solveViscosity();
+    /// a += a_v of the last solve (avx, avy) and v^n kept (vStartX_, vStartY_) for particles
+    /// [begin, end), before the first kick (vStartX_, vStartY_ sized first).
+    void addLaggedViscousAcceleration(std::size_t begin, std::size_t end);
 
     SimulationParams params_;
     ParticleSet ps_;
@@ -117,11 +147,16 @@ private:
     mutable long long cellsStep_ = -1;
     sph::FluidForces fluid_;
     boundary::WallsAdami2012 walls_;  ///< caches per list build, rebuilt from the list alone
+    sph::ImplicitViscosity viscous_;  ///< scratch only: its warm start is the particles' avx, avy
+    solver::CgStats lastViscous_{};
+    std::vector<Real> vStartX_, vStartY_;  ///< v^n during a step (scratch: v at the step's start)
+    ViscousSolveTotals viscousTotals_{};
     std::optional<sph::ShiftingSun2017> shifting_;  ///< scratch sums only: no state
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
     Timers timers_;
-    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tGuards_, tRegularisation_;
+    std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tViscosity_, tGuards_,
+        tRegularisation_;
     long long shiftsCapped_ = 0;
     Real densityOffsetTotal_ = 0;
     Real time_ = 0;

@@ -8,6 +8,7 @@
 #include "core/error.hpp"
 #include "simd/chunks.hpp"
 #include "sph/fluid_kernels.hpp"
+#include "sph/viscosity_morris1997.hpp"
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -23,6 +24,7 @@ using kernels::RepRow;
 /// Per i: its own quantities and its repulsion row.
 struct PairI {
     Real x, y, vx, vy, vvx, vvy, m, pr, ir, mu;
+    Real muMaterial;  ///< i's viscosity for the interface factor (mu is 0 when the loop has no viscous term)
     bool wall;
     const RepRow* rep;
 };
@@ -51,7 +53,9 @@ void pairHalfScalar(const PairInputs& in, const PairI& pi, const neighbor::Strip
             const Real F = q < 1.0 ? in.fInA + in.fInB * q : in.fOut * (2.0 - q) * (2.0 - q) / r;
             const Real C = F * ((pi.vx - in.vx[j]) * dx + (pi.vy - in.vy[j]) * dy);
             const Real P = F * (pi.pr + in.pr[j]);
-            const Real V = F * r2 / (r2 + in.eta2) * pi.ir * (pi.mu * in.ir[j] + in.muIr[j]);
+            // Issue 14: times the interface factor s_ij (1 for equal viscosities; viscosity_morris1997.hpp).
+            const Real V = F * r2 / (r2 + in.eta2) * pi.ir * (pi.mu * in.ir[j] + in.muIr[j]) *
+                           interfaceViscosityFactor(pi.muMaterial, in.mu[j]);
             // The viscous term takes a wall's extrapolated velocity (Adami 2012).
             const Real tx = V * (pi.vvx - (jw ? in.wvx[j] : in.vx[j])) - P * dx;
             const Real ty = V * (pi.vvy - (jw ? in.wvy[j] : in.vy[j])) - P * dy;
@@ -96,9 +100,9 @@ void FluidForces::setTarget(simd::Target t) {
 
 namespace {
 kernels::ParticleArrays particleArrays(ParticleSet& ps, std::vector<Real>& ir, std::vector<Real>& pr,
-                                       std::vector<Real>& muIr) {
+                                       std::vector<Real>& muIr, bool viscousTerm) {
     return {ps.rho.data(), ps.rho0.data(), ps.mu.data(), ps.phase.data(), ps.p.data(), ir.data(), pr.data(),
-            muIr.data(), ps.drho.data(), ps.ax.data(), ps.ay.data()};
+            muIr.data(), ps.drho.data(), ps.ax.data(), ps.ay.data(), viscousTerm ? 1.0 : 0.0};
 }
 }  // namespace
 
@@ -123,6 +127,7 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
         pOverRho2_[i] = ps.p[i] * ir * ir;
     }
     const Real* mu = ps.mu.data();
+    const Real viscous = params_.viscousTerm ? 1.0 : 0.0;  // issue 14: off when an implicit step takes it
     const Real* x = ps.x.data();
     const Real* y = ps.y.data();
     const Real* vx = ps.vx.data();
@@ -156,7 +161,8 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::CellList& cells)
             // Viscosity (Morris 1997): r_ij . grad W = F r^2; wall j uses its extrapolated velocity.
             const Real dvxv = jw ? vxi - wvx[j] : dvx;
             const Real dvyv = jw ? vyi - wvy[j] : dvy;
-            const Real visc = mj * (mui + mu[j]) * F * r2 * iri * invRho_[j] / (r2 + eta2);
+            const Real visc = mj * (mui + mu[j]) * F * r2 * iri * invRho_[j] / (r2 + eta2) *
+                              interfaceViscosityFactor(mui, mu[j]) * viscous;  // issue 14
             axi += pterm * dx + visc * dvxv;
             ayi += pterm * dy + visc * dvyv;
             const RepulsionMonaghan1994& rep = repRow[static_cast<std::size_t>(phase[j])];
@@ -244,7 +250,7 @@ void FluidForces::prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCou
     std::array<Real, kPhaseCount> gx{}, gy{};
     for (std::size_t a = 0; a < kPhaseCount; ++a)
         if (static_cast<std::int32_t>(a) != kWall) { gx[a] = bodyForce[a].x; gy[a] = bodyForce[a].y; }
-    kernels_->prepare(particleArrays(ps, invRho_, pOverRho2_, muIr_), params_.eos, gx, gy, withPressure, begin, end);
+    kernels_->prepare(particleArrays(ps, invRho_, pOverRho2_, muIr_, params_.viscousTerm), params_.eos, gx, gy, withPressure, begin, end);
 }
 
 void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
@@ -253,7 +259,7 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
     RBCSPH_CHECK(flagsGeneration_ == list.generation() && pairFlags_.size() == ps.size());
     const CubicSpline2D& k = kernel_;
     const PairInputs in{ps.x.data(), ps.y.data(), ps.vx.data(), ps.vy.data(), ps.wvx.data(), ps.wvy.data(),
-                        ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr_.data(), ps.phase.data(),
+                        ps.mass.data(), pOverRho2_.data(), invRho_.data(), muIr_.data(), ps.mu.data(), ps.phase.data(),
                         ps.drho.data(), ps.ax.data(), ps.ay.data(),
                         list.cutoff() < k.support() ? list.cutoff() * list.cutoff() : k.support() * k.support(),
                         params_.etaFactor * params_.h * params_.h, k.invH, -3.0 * k.sigma * k.invH * k.invH,
@@ -275,6 +281,7 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
     // Particles [i0, i1) of one block: runs of one phase and one variant go to one call of the
     // vector loop; the scalar loop takes them one by one.
     const std::int32_t* phase = ps.phase.data();
+    const Real viscousOn = params_.viscousTerm ? 1.0 : 0.0;  // issue 14
     auto block = [&](std::size_t i0, std::size_t i1) {
         for (std::size_t i = i0; i < i1;) {
             const std::uint8_t f = pairFlags_[i];
@@ -283,7 +290,8 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
             const auto a = static_cast<std::size_t>(phase[i]);
             const bool wall = phase[i] == kWall;
             if (!scalar) {
-                const PairRun run{i, e, batches + batchStart[i], batchStart, &repRows[a], ps.mu[i], wall};
+                const PairRun run{i, e, batches + batchStart[i], batchStart, &repRows[a], ps.mu[i] * viscousOn, ps.mu[i],
+                                  wall};
                 variants[f](in, run);
                 i = e;
                 continue;
@@ -291,7 +299,7 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
             for (; i < e; ++i) {
                 const PairI pi{ps.x[i], ps.y[i], ps.vx[i], ps.vy[i], wall ? ps.wvx[i] : ps.vx[i],
                                wall ? ps.wvy[i] : ps.vy[i], ps.mass[i], pOverRho2_[i],
-                               invRho_[i], ps.mu[i], wall, &repRows[a]};
+                               invRho_[i], ps.mu[i] * viscousOn, ps.mu[i], wall, &repRows[a]};
                 Real drho = 0, ax = 0, ay = 0;
                 const auto* bt = batches + batchStart[i];
                 const std::uint32_t nb = batchStart[i + 1] - batchStart[i];

@@ -48,6 +48,7 @@ void pairRun(const PairInputs& in, const PairRun& run) {
     const Real* __restrict prs = in.pr;
     const Real* __restrict irs = in.ir;
     const Real* __restrict muIrs = in.muIr;
+    const Real* __restrict mus = in.mu;
     const std::int32_t* __restrict phases = in.phase;
     Real* const drhoOut = in.drho;
     Real* const axOut = in.ax;
@@ -56,7 +57,7 @@ void pairRun(const PairInputs& in, const PairRun& run) {
     const VReal rc2 = hn::Set(d, in.rc2), eta2 = hn::Set(d, in.eta2), invH = hn::Set(d, in.invH),
                 fInA = hn::Set(d, in.fInA), fOut = hn::Set(d, in.fOut), lx = hn::Set(d, in.lx),
                 invLx = hn::Set(d, in.invLx), fInBr = hn::Set(d, in.fInB * in.invH), hh = hn::Set(d, 1.0 / in.invH),
-                mui = hn::Set(d, run.mu);
+                mui = hn::Set(d, run.mu), muMat = hn::Set(d, run.muMaterial), one = hn::Set(d, 1.0);
     PhaseTable<DReal> tabD, tabDj, tabR;
     if constexpr (Rep) {
         tabD = PhaseTable<DReal>(d, run.rep->D);
@@ -111,8 +112,15 @@ void pairRun(const PairInputs& in, const PairRun& run) {
             VReal V;
             if constexpr (Uniform)
                 V = hn::Mul(hn::Mul(Fm, r2), hn::Mul(z, hn::Mul(twoMuIri, bl.load(irs))));
-            else
+            else {
                 V = hn::Mul(hn::Mul(hn::Mul(F, r2), hn::Mul(z, iri)), hn::MulAdd(mui, bl.load(irs), bl.load(muIrs)));
+                // Issue 14: times the interface factor s_ij = 1 - ((mu_i - mu_j)/(mu_i + mu_j))^2
+                // (interfaceViscosityFactor: exactly 1 for equal viscosities; the division by 1
+                // where both are 0).
+                const VReal muj = bl.load(mus), sum = hn::Add(muMat, muj);
+                const VReal dmu = hn::Div(hn::Sub(muMat, muj), hn::IfThenElse(hn::Gt(sum, zero), sum, one));
+                V = hn::Mul(V, hn::NegMulAdd(dmu, dmu, one));
+            }
             VReal wdvx = dvx, wdvy = dvy;
             if constexpr (Walls) {
                 // Wall lanes take the wall's extrapolated velocity in the viscous term.
@@ -205,7 +213,7 @@ void prepareLanes(D d, const ParticleArrays& a, const Eos& eos, const PhaseTable
     const auto ir = hn::Div(hn::Set(d, 1.0), hn::LoadU(d, a.rho + i));
     hn::StoreU(ir, d, a.ir + i);
     hn::StoreU(hn::Mul(hn::Mul(hn::LoadU(d, a.p + i), ir), ir), d, a.pr + i);
-    hn::StoreU(hn::Mul(hn::LoadU(d, a.mu + i), ir), d, a.muIr + i);
+    hn::StoreU(hn::Mul(hn::Mul(hn::LoadU(d, a.mu + i), ir), hn::Set(d, a.viscous)), d, a.muIr + i);
     hn::StoreU(hn::Zero(d), d, a.drho + i);
     hn::StoreU(gx(d, phase), d, a.ax + i);
     hn::StoreU(gy(d, phase), d, a.ay + i);

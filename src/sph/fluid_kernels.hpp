@@ -19,6 +19,7 @@ namespace rbcsph::sph::kernels {
 /// What the half-list pair loop reads and writes: per-particle arrays and constants.
 struct PairInputs {
     const Real *x, *y, *vx, *vy, *wvx, *wvy, *m, *pr, *ir, *muIr;
+    const Real* mu;  ///< the materials' viscosities, for the interface factor (issue 14)
     const std::int32_t* phase;
     Real *drho, *ax, *ay;
     Real rc2, eta2, invH;
@@ -40,7 +41,8 @@ struct PairRun {
     const neighbor::StripList::Batch* bt;
     const std::uint32_t* batchStart;  ///< particle i's batches: [batchStart[i], batchStart[i + 1])
     const RepRow* rep;
-    Real mu;
+    Real mu;          ///< i's viscosity in the viscous term (0 when the loop has none)
+    Real muMaterial;  ///< i's viscosity for the interface factor (issue 14; sph/viscosity_morris1997.hpp)
     bool wall;
 };
 
@@ -60,6 +62,9 @@ struct ParticleArrays {
     Real* p;
     Real *ir, *pr, *muIr;  ///< 1/rho, p/rho^2, mu/rho
     Real *drho, *ax, *ay;
+    /// 1, or 0 when the pair loop leaves the viscous term to an implicit step (issue 14):
+    /// muIr = mu/rho times this.
+    Real viscous = 1;
 };
 /// p = EOS(rho, rho0) for the non-wall particles of [begin, end).
 using PressureKernel = void (*)(const ParticleArrays&, const Eos&, std::size_t begin, std::size_t end);

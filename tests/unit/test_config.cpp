@@ -300,4 +300,35 @@ TEST(Config, OverridesAddressExistingTablesOnly) {
 }
 
 }  // namespace
+
+// Issue 14: [[region]] tables through the same arrays-of-tables reading as [[wall]] (issue 12):
+// counted, each key typed, an override of a key inside one, the resolved TOML writing them back
+// as [[region]] tables, an unknown key inside one refused with a suggestion.
+TEST(Config, RegionTablesAreReadOverriddenAndResolved) {
+    Config cfg = Config::fromString("[[region]]\nlo = [0, 1.5]\ndensity = 1000\n[[region]]\nlo = [2.0, 3.0]\n"
+                                    "density = 5\n", "t.toml");
+    cfg.applyOverride("region[1].density=7.5");
+    ASSERT_EQ(cfg.tableCount("region"), 2u);
+    EXPECT_EQ(cfg.requiredVec2("region[0].lo"), (Vec2{0.0, 1.5}));
+    EXPECT_EQ(cfg.real("region[0].density", 1.0, Bounds::positive()), 1000.0);
+    EXPECT_EQ(cfg.real("region[1].density", 1.0, Bounds::positive()), 7.5) << "the override";
+    EXPECT_EQ(cfg.requiredVec2("region[1].lo").y, 3.0);
+    EXPECT_EQ(cfg.string("region[1].shape", "box"), "box") << "a default inside a table";
+    cfg.finish();
+    Config back = Config::fromString(cfg.resolvedToml(), "resolved");
+    ASSERT_EQ(back.tableCount("region"), 2u);
+    EXPECT_EQ(back.real("region[1].density", 0.0), 7.5);
+    EXPECT_EQ(back.string("region[1].shape", ""), "box");
+    EXPECT_EQ(back.requiredVec2("region[0].lo").y, 1.5);
+    Config typo = Config::fromString("[[region]]\ndensity = 1\nviscosty = 2\n", "t.toml");
+    typo.tableCount("region");
+    typo.real("region[0].density", 1.0);
+    typo.real("region[0].viscosity", 1.0);
+    const std::string msg = userErrorOf([&] { typo.finish(); });
+    EXPECT_TRUE(contains(msg, "region[0].viscosty")) << msg;
+    EXPECT_TRUE(contains(msg, "did you mean 'region[0].viscosity'")) << msg;
+    Config notTables = Config::fromString("region = 5\n", "t.toml");
+    EXPECT_TRUE(contains(userErrorOf([&] { notTables.tableCount("region"); }), "expected [[region]] tables"));
+}
+
 }  // namespace rbcsph::io
