@@ -10,6 +10,7 @@ foreach(tier unit validation regression)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ${RBCSPH_ALL_MODULES} GTest::gtest_main rbcsph_warnings)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/: shared test helpers
     target_compile_definitions(${name} PRIVATE RBCSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       RBCSPH_BINARY="$<TARGET_FILE:rbcsph>")
     add_dependencies(${name} rbcsph)

@@ -23,49 +23,21 @@
 #include "scenario/case.hpp"
 #include "scenario/scene.hpp"
 #include "sim/simulation.hpp"
+#include "support/run_binary.hpp"
 
 using namespace rbcsph;
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBin = RBCSPH_BINARY;
+using test::kBin;
+using test::run;
+using test::slurp;
+using test::spawn;
+using test::waitFor;
 const std::string kCases = std::string(RBCSPH_SOURCE_DIR) + "/cases/";
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-fs::path scratch(const std::string& name) {
-    const fs::path p = fs::temp_directory_path() / ("rbcsph_cells_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(p);
-    return p;
-}
-
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        std::vector<char*> argv;
-        argv.push_back(const_cast<char*>(kBin.c_str()));
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        ::execv(kBin.c_str(), argv.data());
-        ::_exit(127);
-    }
-    return pid;
-}
-int waitFor(pid_t pid) {
-    int st = 0;
-    ::waitpid(pid, &st, 0);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-int run(const std::vector<std::string>& args, const fs::path& log) { return waitFor(spawn(args, log)); }
+fs::path scratch(const std::string& name) { return test::scratch("rbcsph_cells", name); }
 
 std::vector<std::string> with(std::vector<std::string> head, const std::vector<std::string>& tail) {
     head.insert(head.end(), tail.begin(), tail.end());

@@ -16,51 +16,20 @@
 #include <thread>
 #include <vector>
 
+#include "support/run_binary.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBin = RBCSPH_BINARY;
+using rbcsph::test::kBin;
+using rbcsph::test::run;
+using rbcsph::test::slurp;
+using rbcsph::test::spawn;
+using rbcsph::test::waitFor;
 const std::string kCases = std::string(RBCSPH_SOURCE_DIR) + "/cases/";
 
-fs::path scratch(const std::string& name) {
-    const fs::path p = fs::temp_directory_path() / ("rbcsph_rel_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(p);
-    return p;
-}
-
-/// Start rbcsph with args (stdout/stderr to `log`); returns the pid.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        std::vector<char*> argv;
-        argv.push_back(const_cast<char*>(kBin.c_str()));
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        ::execv(kBin.c_str(), argv.data());
-        ::_exit(127);
-    }
-    return pid;
-}
-
-/// Exit code of a finished child (128 + signal if killed).
-int waitFor(pid_t pid) {
-    int st = 0;
-    ::waitpid(pid, &st, 0);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
-int run(const std::vector<std::string>& args, const fs::path& log) { return waitFor(spawn(args, log)); }
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+fs::path scratch(const std::string& name) { return rbcsph::test::scratch("rbcsph_rel", name); }
 
 /// Every output that must not depend on interruption or threads: time series, cell data,
 /// outlines, the frame list and every frame.
