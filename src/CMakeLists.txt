@@ -19,9 +19,6 @@ rbcsph_module(io DEPS rbcsph_core rbcsph_simd tomlplusplus::tomlplusplus)
 rbcsph_module(neighbor DEPS rbcsph_core rbcsph_simd)
 rbcsph_module(solver DEPS rbcsph_core)
 rbcsph_module(sph DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_solver)
-# The implicit viscous operator's pair loop vectorises only with a square root that sets no errno
-# (GCC 12 keeps the libm call otherwise); nothing there reads errno, and the values are the same.
-set_source_files_properties(sph/viscous_operator.cpp TARGET_DIRECTORY rbcsph_sph PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 rbcsph_module(membrane DEPS rbcsph_core NLopt::nlopt)
 rbcsph_module(boundary DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_sph)
 rbcsph_module(coupling DEPS rbcsph_core rbcsph_membrane rbcsph_sph)

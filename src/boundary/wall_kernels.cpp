@@ -9,6 +9,7 @@
 #include "boundary/wall_kernels.hpp"
 #include "neighbor/batch_lanes-inl.hpp"
 #include "simd/math-inl.hpp"
+#include "sph/kernel-inl.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace rbcsph::boundary::kernels::HWY_NAMESPACE {
@@ -22,13 +23,13 @@ static_assert(kPhaseCount == 4, "PhaseTable holds 4 phases");
 
 /// The constants of the sums, set up once per call.
 struct Constants {
-    VReal rc2, invH, sigma, one, two, threeHalves, c075, c025, zero, lx, invLx;
+    VReal rc2, invH, one, zero, lx, invLx;
+    sph::HWY_NAMESPACE::SplineLanes<DReal> spline;
     PhaseTable<DReal> gx, gy;
     explicit Constants(const WallInputs& in)
-        : rc2(hn::Set(DReal(), in.rc2)), invH(hn::Set(DReal(), in.kernel.invH)), sigma(hn::Set(DReal(), in.kernel.sigma)),
-          one(hn::Set(DReal(), 1.0)), two(hn::Set(DReal(), 2.0)), threeHalves(hn::Set(DReal(), 1.5)),
-          c075(hn::Set(DReal(), 0.75)), c025(hn::Set(DReal(), 0.25)), zero(hn::Zero(DReal())),
-          lx(hn::Set(DReal(), in.lx)), invLx(hn::Set(DReal(), in.invLx)), gx(DReal(), in.gx), gy(DReal(), in.gy) {}
+        : rc2(hn::Set(DReal(), in.rc2)), invH(hn::Set(DReal(), in.kernel.invH)), one(hn::Set(DReal(), 1.0)),
+          zero(hn::Zero(DReal())), lx(hn::Set(DReal(), in.lx)), invLx(hn::Set(DReal(), in.invLx)),
+          spline(DReal(), in.kernel), gx(DReal(), in.gx), gy(DReal(), in.gy) {}
 };
 
 /// The four sums of wall w, the target's lanes at a time (boundary/wall_kernels.hpp).
@@ -48,12 +49,7 @@ WallSums sumsOf(const Constants& c, const WallInputs& in, std::size_t w, const n
         if (hn::AllFalse(d, near)) continue;
         const VReal r2 = hn::IfThenElse(near, r2raw, c.one);
         const VReal q = hn::Mul(simd::HWY_NAMESPACE::distance(d, r2), c.invH);
-        const VReal t = hn::Sub(c.two, q);
-        // W = sigma (1 - 1.5 q^2 + 0.75 q^3) for q < 1, sigma 0.25 (2 - q)^3 beyond.
-        const VReal q2 = hn::Mul(q, q);
-        const VReal inner = hn::MulAdd(q2, hn::MulSub(c.c075, q, c.threeHalves), c.one);
-        const VReal outer = hn::Mul(c.c025, hn::Mul(t, hn::Mul(t, t)));
-        const VReal W = hn::Mul(c.sigma, hn::IfThenElse(hn::Lt(q, c.one), inner, outer));
+        const VReal W = sph::HWY_NAMESPACE::kernelValue(c.spline, q);
         const auto ph = bl.loadPhase(in.phase);
         const VReal gx = c.gx(d, ph), gy = c.gy(d, ph);
         const VReal pg = hn::MulAdd(bl.load(in.rho), hn::MulAdd(gx, dx, hn::Mul(gy, dy)), bl.load(in.p));

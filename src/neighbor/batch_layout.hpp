@@ -115,4 +115,20 @@ struct PackedBatches {
     std::vector<StripList::Batch> batches;
 };
 
+/// The half list of `list` packed for `layout` (FluidForces' and the viscous operator's
+/// copies for the targets whose layout is not the list's own 8 masked lanes).
+inline void packHalfList(const StripList& list, BatchLayout layout, PackedBatches& out) {
+    const std::size_t n = list.size();
+    out.layout = layout;
+    out.start.assign(n + 1, 0);
+    out.batches.clear();
+    std::vector<StripList::Range> runs;
+    for (std::size_t i = 0; i < n; ++i) {
+        runsOfBatches(list.batches(i), list.batchCount(i), runs);
+        packRunsFor(layout, runs.data(), runs.size(), static_cast<std::uint32_t>(n),
+                    [&](const StripList::Batch& b) { out.batches.push_back(b); });
+        out.start[i + 1] = static_cast<std::uint32_t>(out.batches.size());
+    }
+}
+
 }  // namespace rbcsph::neighbor

@@ -31,6 +31,7 @@ Simulation::Simulation(SimulationParams params, ParticleSet initial)
     : params_(prepared(params)), ps_(std::move(initial)), fluid_(params_.fluid, params_.simdTarget),
       walls_(fluid_.target()) {
     params_.simdTarget = fluid_.target();
+    viscous_.op().setTarget(params_.simdTarget);
     RBCSPH_CHECK_GT(params_.dt, 0.0);
     RBCSPH_CHECK_EQ(ps_.rho0.size(), ps_.size());
     for (std::size_t i = 0; i < ps_.size(); ++i) RBCSPH_CHECK_GT(ps_.rho0[i], 0.0);
@@ -55,6 +56,7 @@ void Simulation::setSimdTarget(simd::Target t) {
     fluid_.setTarget(t);
     walls_.setTarget(fluid_.target());
     params_.simdTarget = fluid_.target();
+    viscous_.op().setTarget(params_.simdTarget);
     if (list_.builtX().size() == ps_.size() && ps_.size() > 0) prepareCaches();  // the batches of the new layout
 }
 

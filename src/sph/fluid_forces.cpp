@@ -210,19 +210,7 @@ void FluidForces::prepareList(const ParticleSet& ps, const neighbor::StripList& 
     // the same runs packed again (neighbor/batch_layout.hpp).
     const neighbor::BatchLayout layout = kernels_->layout;
     ownBatches_ = layout != neighbor::BatchLayout{8, false};
-    if (ownBatches_) {
-        packed_.layout = layout;
-        packed_.start.assign(n + 1, 0);
-        packed_.batches.clear();
-        std::vector<neighbor::StripList::Range> runs;
-        const auto count = static_cast<std::uint32_t>(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            neighbor::runsOfBatches(list.batches(i), list.batchCount(i), runs);
-            neighbor::packRunsFor(layout, runs.data(), runs.size(), count,
-                                  [&](const neighbor::StripList::Batch& b) { packed_.batches.push_back(b); });
-            packed_.start[i + 1] = static_cast<std::uint32_t>(packed_.batches.size());
-        }
-    }
+    if (ownBatches_) neighbor::packHalfList(list, layout, packed_);
     const std::uint32_t* start = ownBatches_ ? packed_.start.data() : list.batchStarts();
     blockWork_.resize(list.blockCount());
     for (std::size_t b = 0; b < blockWork_.size(); ++b)

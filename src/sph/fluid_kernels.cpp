@@ -9,6 +9,7 @@
 
 #include "neighbor/batch_lanes-inl.hpp"
 #include "simd/math-inl.hpp"
+#include "sph/kernel-inl.hpp"
 #include "sph/fluid_kernels.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -20,6 +21,9 @@ using neighbor::HWY_NAMESPACE::DReal;
 using neighbor::HWY_NAMESPACE::MReal;
 using neighbor::HWY_NAMESPACE::VReal;
 using simd::HWY_NAMESPACE::PhaseTable;
+using sph::HWY_NAMESPACE::gradFactor;
+using sph::HWY_NAMESPACE::interfaceFactor;
+using sph::HWY_NAMESPACE::SplineLanes;
 static_assert(kPhaseCount == 4, "PhaseTable holds 4 phases");
 
 constexpr auto kWall = static_cast<std::int64_t>(Phase::Wall);
@@ -53,11 +57,10 @@ void pairRun(const PairInputs& in, const PairRun& run) {
     Real* const drhoOut = in.drho;
     Real* const axOut = in.ax;
     Real* const ayOut = in.ay;
-    const VReal zero = hn::Zero(d), two = hn::Set(d, 2.0);
-    const VReal rc2 = hn::Set(d, in.rc2), eta2 = hn::Set(d, in.eta2), invH = hn::Set(d, in.invH),
-                fInA = hn::Set(d, in.fInA), fOut = hn::Set(d, in.fOut), lx = hn::Set(d, in.lx),
-                invLx = hn::Set(d, in.invLx), fInBr = hn::Set(d, in.fInB * in.invH), hh = hn::Set(d, 1.0 / in.invH),
-                mui = hn::Set(d, run.mu), muMat = hn::Set(d, run.muMaterial), one = hn::Set(d, 1.0);
+    const VReal zero = hn::Zero(d);
+    const VReal rc2 = hn::Set(d, in.rc2), eta2 = hn::Set(d, in.eta2), lx = hn::Set(d, in.lx),
+                invLx = hn::Set(d, in.invLx), mui = hn::Set(d, run.mu), muMat = hn::Set(d, run.muMaterial);
+    const SplineLanes<DReal> spline(d, in.invH, 1.0, in.fInA, in.fInB, in.fOut);  // F only: sigma unused
     PhaseTable<DReal> tabD, tabDj, tabR;
     if constexpr (Rep) {
         tabD = PhaseTable<DReal>(d, run.rep->D);
@@ -98,9 +101,7 @@ void pairRun(const PairInputs& in, const PairRun& run) {
             // Lanes off `near` compute garbage (even 1/0) that no sum or store ever takes.
             const auto dist = simd::HWY_NAMESPACE::distanceTerms(d, r2, eta2);
             const VReal r = dist.r, ir = dist.ir, z = dist.z;  // r, 1/r, 1/(r^2 + eta^2)
-            // F = fInA + fInB r/h for r < h, fOut (2 - r/h)^2 / r beyond.
-            const VReal t = hn::NegMulAdd(r, invH, two);
-            const VReal F = hn::IfThenElse(hn::Lt(r, hh), hn::MulAdd(fInBr, r, fInA), hn::Mul(hn::Mul(fOut, ir), hn::Mul(t, t)));
+            const VReal F = gradFactor(spline, r, ir);
             // Uniform: m_i F, so that C, P, V and T below come out multiplied by the mass.
             const VReal Fm = Uniform ? hn::Mul(mi, F) : F;
             const VReal vxj = bl.load(vxs), vyj = bl.load(vys);
@@ -117,9 +118,7 @@ void pairRun(const PairInputs& in, const PairRun& run) {
                 // Issue 14: times the interface factor s_ij = 1 - ((mu_i - mu_j)/(mu_i + mu_j))^2
                 // (interfaceViscosityFactor: exactly 1 for equal viscosities; the division by 1
                 // where both are 0).
-                const VReal muj = bl.load(mus), sum = hn::Add(muMat, muj);
-                const VReal dmu = hn::Div(hn::Sub(muMat, muj), hn::IfThenElse(hn::Gt(sum, zero), sum, one));
-                V = hn::Mul(V, hn::NegMulAdd(dmu, dmu, one));
+                V = hn::Mul(V, interfaceFactor(d, muMat, bl.load(mus)));
             }
             VReal wdvx = dvx, wdvy = dvy;
             if constexpr (Walls) {

@@ -19,33 +19,36 @@
 /// unknowns).
 ///
 /// The pair weights w_ij depend only on positions, densities, masses and viscosities, which the
-/// solve does not change: `assemble` computes them once per step over the StripList's half list
-/// (each pair once, in the list's order: the candidates j > i of each particle, fluid pairs and
-/// fluid-wall pairs apart, listed once per list build) and keeps the fluid pairs' weights in
-/// that order; the product then reads them (the matrix's off-diagonal entries, kept in the
-/// list's own layout; no general sparse matrix is built). Like FluidForces' pair loop, blocks of strips are
-/// processed even ones at the same time, then odd ones, each in index order, so every sum
-/// (the product's, and the solver's fixed-order reductions) has the same order for any thread
-/// count.
+/// solve does not change: `assemble` computes them once per step and keeps them, the product
+/// then reads them (no general sparse matrix library). S is stored by rows: each row lists its
+/// fluid partners and its wall partners (from the StripList's half list, once per list build:
+/// every pair in both of its rows, in the list's order), so every row's sums are computed by one
+/// thread from its own entries, in a fixed order, and no row writes another's: the results do
+/// not depend on the thread count, and rows need no colouring. The weight of a pair is computed
+/// once, over the half list's batches by the vector kernel of the SIMD target
+/// (sph/viscous_kernels.cpp: contiguous loads, no scatter), and read by both its rows (S
+/// exactly symmetric).
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "core/particles.hpp"
+#include "simd/target.hpp"
+#include "neighbor/batch_layout.hpp"
 #include "neighbor/strip_list.hpp"
 #include "solver/cg.hpp"
 #include "solver/linear_operator.hpp"
 #include "sph/kernel.hpp"
+#include "sph/viscous_kernels.hpp"
 
 namespace rbcsph::sph {
 
 /// The operator's loops (assemble, product) run on several threads only from this many
 /// particles on, 8 times FluidForces' kParallelMinParticles: a solve has a few products per
-/// step, each with three synchronisations (init, two colours), and on the shared 2-core
-/// development machine (load ~6) the shear case (2,416 particles) spent 26.0 s in the solve on
-/// two threads against 4.4 s on one (5,190 steps). The solver's own sums go parallel at the
-/// same size (solver::kParallelMinEntries = 2 x this). Results do not depend on it: every sum
-/// has the same order on any number of threads.
+/// step, each a parallel region of its own, and on the shared 2-core development machine two
+/// threads were slower than one below it (the shear case, 2,416 particles). The solver's own
+/// sums go parallel at the same size (solver::kParallelMinEntries = 2 x this). Results do not
+/// depend on it: every sum has the same order on any number of threads.
 inline constexpr std::size_t kViscousParallelMinParticles = 8 * kParallelMinParticles;
 
 /// How a fluid-wall pair w_fw (v_f - v~_w), v~_w = 2 v_w - <v>_w, enters the system (the wall
@@ -58,10 +61,15 @@ enum class WallCoupling { Lagged, SplitDiagonal };
 
 class ViscousOperator final : public solver::LinearOperator {
 public:
+    /// `target`: the SIMD target of the row kernels (0: the process-wide choice).
+    explicit ViscousOperator(simd::Target target = 0) { setTarget(target); }
+    /// Run the row kernels on target t (one of simd::availableTargets(); 0: the process-wide choice).
+    void setTarget(simd::Target t);
+    simd::Target target() const noexcept { return target_; }
     /// The weights, diagonal and wall terms of S for the state in `ps` over `list` (valid for
     /// the current positions, cutoff >= 2h), eta2 = eta^2 (m^2), step dt (s). The walls'
     /// extrapolated velocities (Adami 2012) are taken from the fluid velocities lagVx, lagVy
-    /// (null: ps.vx, ps.vy) with the same kernel sums as boundary/wall_adami2012.
+    /// (null: ps.vx, ps.vy) with the kernel sums of boundary/wall_adami2012.
     void assemble(const ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel, Real eta2,
                   Real dt, const Real* lagVx = nullptr, const Real* lagVy = nullptr);
     void setWallCoupling(WallCoupling c) noexcept { wallCoupling_ = c; }
@@ -73,28 +81,32 @@ public:
     const std::vector<Real>& wallRhs() const noexcept { return wallRhs_; }
     /// Fluid pairs in reach at the last assemble (for the benchmarks and tests).
     std::size_t pairCount() const;
-    /// Fluid-pair candidates of the half list (for the benchmarks).
-    std::size_t candidateCount() const noexcept { return cand_.size(); }
+    /// Fluid pairs of the half list (for the benchmarks).
+    std::size_t candidateCount() const noexcept { return halfPairs_; }
 
 private:
     std::size_t n_ = 0;
-    const neighbor::StripList* list_ = nullptr;
+    simd::Target target_ = 0;
+    const viscous::ViscousKernels* kernels_ = nullptr;
     std::vector<Real> diag_;               ///< S_ii (walls: 1)
     std::vector<Real> wallRhs_;            ///< 2 n
-    std::vector<std::uint8_t> wall_;       ///< 1 for wall rows
     WallCoupling wallCoupling_ = WallCoupling::SplitDiagonal;
-    // Per list build (refreshCandidates): each row's half-list candidates j > i, fluid pairs
-    // and fluid-wall pairs apart, in the list's order (candRow_: the row of each fluid candidate).
-    void refreshCandidates(const ParticleSet& ps, const neighbor::StripList& list);
+    // Per list build (refreshRows): the half list in the target's layout (the list's own, or
+    // packed_), and the rows: each row's fluid partners and wall partners with the slots of
+    // their weights (both rows of every pair of the half list, wall-wall pairs left out), in
+    // the list's order.
+    void refreshRows(const ParticleSet& ps, const neighbor::StripList& list);
     std::uint64_t generation_ = ~std::uint64_t{0};
-    std::vector<std::uint32_t> candStart_, cand_, candRow_, wallCandStart_, wallCand_;
-    std::vector<Real> invLxOf_;
-    // Per assemble: the weight of every candidate (0 for those out of reach; row i's are
-    // [candStart_[i], candStart_[i + 1])), the product's matrix entries.
-    std::vector<Real> candW_, wallW_;
-    std::vector<Real> sumW_, sumVx_, sumVy_;  ///< walls: sum_f W_wf, then <v>_w
-    std::vector<Real> invRho_;
-    std::vector<std::size_t> blockWork_;   ///< per block: its fluid candidates + 1 (work shares)
+    std::size_t halfPairs_ = 0;
+    bool ownBatches_ = false;
+    neighbor::PackedBatches packed_;
+    const neighbor::StripList::Batch* batches_ = nullptr;
+    const std::uint32_t* batchStart_ = nullptr;
+    std::vector<std::uint8_t> flags_;  ///< per particle: viscous::kSlotWrap | kSlotUniform
+    std::vector<std::uint32_t> fluidStart_, fluidCol_, fluidSlot_, wallStart_, wallCol_, wallSlot_;
+    // Per assemble: the slots' weights (sph/viscous_kernels.hpp), every fluid entry's weight in
+    // row order (the product's matrix entries, 0 out of reach), the walls' <v>_w, 1/rho.
+    std::vector<Real> slotFluidW_, slotWallW_, slotWallK_, w_, avgVx_, avgVy_, invRho_;
 };
 
 /// The implicit viscous step of a Simulation: assemble, right-hand side and warm start from the

@@ -16,6 +16,7 @@
 
 #include "boundary/wall_adami2012.hpp"
 #include "neighbor/strip_list.hpp"
+#include "simd/target.hpp"
 #include "solver/reduction.hpp"
 #include "sph/fluid_forces.hpp"
 #include "sph/viscosity_morris1997.hpp"
@@ -138,13 +139,47 @@ TEST(ViscousOperator, DiagonalIsTheDiagonalOfTheProduct) {
     }
 }
 
+TEST(ViscousOperator, EveryTargetGivesTheSameOperatorToRoundOff) {
+    // The slot kernel (the pair weights over the half list's batches, in each target's batch
+    // layout) and the product compiled for every target this machine runs: S x and b against the
+    // portable fallback's (the last of availableTargets()) within 1e-13 of their largest entry
+    // (the targets differ only in how they round: AVX-512's reciprocals to ~1 ulp, the sums' order
+    // within a vector). The State has particles across its periodic seam.
+    State s;
+    const auto x = randomFluidVector(s, 5);
+    const std::size_t n = s.ps.size();
+    const std::vector<simd::Target> targets = simd::availableTargets();
+    ASSERT_GE(targets.size(), 2u);
+    std::vector<Real> refY(2 * n), refB;
+    for (std::size_t t = targets.size(); t-- > 0;) {
+        SCOPED_TRACE(simd::targetName(targets[t]));
+        sph::ViscousOperator op(targets[t]);
+        op.assemble(s.ps, s.list, sph::CubicSpline2D(s.fp.h), s.eta2(), kDt);
+        std::vector<Real> y(2 * n);
+        op.apply(x, y);
+        if (t + 1 == targets.size()) {
+            refY = y;
+            refB = op.wallRhs();
+            continue;
+        }
+        Real ys = 0, bs = 0;
+        for (std::size_t k = 0; k < 2 * n; ++k) ys = std::max(ys, std::fabs(refY[k])), bs = std::max(bs, std::fabs(refB[k]));
+        ASSERT_GT(bs, 0.0);
+        for (std::size_t k = 0; k < 2 * n; ++k) {
+            ASSERT_NEAR(y[k], refY[k], 1e-13 * ys) << "entry " << k;
+            ASSERT_NEAR(op.wallRhs()[k], refB[k], 1e-13 * bs) << "entry " << k;
+        }
+    }
+}
+
 TEST(ViscousOperator, IsTheExplicitPairLoopsLaplacian) {
     // With the walls' extrapolation taken from the velocities themselves, S v - b = m v -
     // dt m a_visc for every fluid particle, a_visc the viscous acceleration of FluidForces (the
     // vector and the scalar loop: rates with the viscous term minus rates without), the walls'
     // extrapolated velocities from WallsAdami2012. Both wall couplings (their lagged parts cancel
-    // when the lag is the velocity itself). Different orders of the same sums: within 1e-11 of the
-    // largest viscous acceleration.
+    // when the lag is the velocity itself), the operator's kernels on every SIMD target this
+    // machine runs (sph/viscous_kernels.cpp). Different orders of the same sums: within 1e-11 of
+    // the largest viscous acceleration.
     State s;
     sph::FluidForces with(s.fp);
     sph::FluidParams off = s.fp;
@@ -168,8 +203,10 @@ TEST(ViscousOperator, IsTheExplicitPairLoopsLaplacian) {
         Real scale = 0;
         for (std::size_t i = 0; i < n; ++i) scale = std::max({scale, std::fabs(a.ax[i] - b.ax[i]), std::fabs(a.ay[i] - b.ay[i])});
         ASSERT_GT(scale, 0.0);
-        for (auto coupling : {sph::WallCoupling::Lagged, sph::WallCoupling::SplitDiagonal}) {
-            sph::ViscousOperator op;
+        for (auto coupling : {sph::WallCoupling::Lagged, sph::WallCoupling::SplitDiagonal})
+        for (simd::Target target : simd::availableTargets()) {
+            SCOPED_TRACE(simd::targetName(target));
+            sph::ViscousOperator op(target);
             op.setWallCoupling(coupling);
             op.assemble(s.ps, s.list, sph::CubicSpline2D(s.fp.h), s.eta2(), kDt);
             std::vector<Real> sv(2 * n);
