@@ -9,8 +9,8 @@
 namespace rbcsph::solver {
 
 namespace {
-/// One pass over [0, n) that writes through f(k, s0, s1) and sums two quantities per entry, in
-/// the fixed chunk order of reduction.hpp.
+/// One pass over [0, n) that writes through f(k, s0, s1) and sums two quantities per entry, each
+/// in the fixed order of reduction.hpp.
 template <class F>
 void chunkedPass2(std::size_t n, std::vector<Real>& partials, Real& s0, Real& s1, F&& f) {
     const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
@@ -20,10 +20,17 @@ void chunkedPass2(std::size_t n, std::vector<Real>& partials, Real& s0, Real& s1
     for (std::size_t c = 0; c < chunks; ++c) {
         const std::size_t k0 = c * kReductionChunk;
         const std::size_t k1 = k0 + kReductionChunk < n ? k0 + kReductionChunk : n;
-        Real a = 0, b = 0;
-        for (std::size_t k = k0; k < k1; ++k) f(k, a, b);
-        part[2 * c] = a;
-        part[2 * c + 1] = b;
+        Real a[4] = {0, 0, 0, 0}, b[4] = {0, 0, 0, 0};
+        std::size_t k = k0;
+        for (; k + 4 <= k1; k += 4) {
+            f(k, a[0], b[0]);
+            f(k + 1, a[1], b[1]);
+            f(k + 2, a[2], b[2]);
+            f(k + 3, a[3], b[3]);
+        }
+        for (std::size_t u = 0; k < k1; ++k, ++u) f(k, a[u], b[u]);
+        part[2 * c] = combine(a);
+        part[2 * c + 1] = combine(b);
     }
     s0 = 0;
     s1 = 0;
@@ -35,7 +42,7 @@ void chunkedPass2(std::size_t n, std::vector<Real>& partials, Real& s0, Real& s1
 }  // namespace
 
 CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, const CgSettings& settings,
-                CgWorkspace& w) {
+                CgWorkspace& w, std::span<const Real> initialResidual) {
     const std::size_t n = A.size();
     RBCSPH_CHECK_EQ(b.size(), n);
     RBCSPH_CHECK_EQ(x.size(), n);
@@ -60,11 +67,14 @@ CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, c
     Real* __restrict z = w.z.data();
     Real* __restrict p = w.p.data();
     Real* __restrict q = w.q.data();
-    // r = b - A x0, z = M^-1 r, p = z.
-    A.apply(x, w.q);
+    // r = b - A x0 (given, or computed here), z = M^-1 r, p = z.
+    const bool given = !initialResidual.empty();
+    if (given) RBCSPH_CHECK_EQ(initialResidual.size(), n);
+    else A.apply(x, w.q);
+    const Real* __restrict r0 = initialResidual.data();
     Real rr = 0, rz = 0;
     chunkedPass2(n, w.partials, rr, rz, [&](std::size_t k, Real& a, Real& c) {
-        const Real rk = bp[k] - q[k];
+        const Real rk = given ? r0[k] : bp[k] - q[k];
         const Real zk = id[k] * rk;
         r[k] = rk;
         z[k] = zk;

@@ -35,7 +35,9 @@ struct CgWorkspace {
 };
 
 /// Solve A x = b. On entry x is the initial guess (warm start), on exit the solution.
+/// `initialResidual`, if not empty, is b - A x for that guess, computed by the caller (who may
+/// have had A x from a product of its own); otherwise the solver computes it.
 CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, const CgSettings& settings,
-                CgWorkspace& work);
+                CgWorkspace& work, std::span<const Real> initialResidual = {});
 
 }  // namespace rbcsph::solver

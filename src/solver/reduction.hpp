@@ -1,8 +1,11 @@
 #pragma once
 /// \file Sums in a fixed order: a vector is cut into chunks of kReductionChunk entries, each
-/// chunk is summed on its own (one thread), and the chunks' sums are added in chunk order. The
-/// result therefore depends on the vector alone, not on the number of threads that computed the
-/// chunks (the thread-count independence of docs/reliability.md extends to the solver).
+/// chunk is summed on its own (one thread) as four interleaved partial sums (entries k with
+/// k - chunk start = 0, 1, 2, 3 mod 4; then (s0 + s1) + (s2 + s3)), and the chunks' sums are
+/// added in chunk order. The result therefore depends on the vector alone, not on the number
+/// of threads that computed the chunks (the thread-count independence of docs/reliability.md
+/// extends to the solver). Four sums in turn, not one: a single running sum waits for each
+/// addition's latency.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -16,6 +19,22 @@ inline constexpr std::size_t kReductionChunk = 1024;
 /// Vectors shorter than this are reduced by one thread: the chunks are the same, so the result
 /// is too; only the fork/join cost is saved.
 inline constexpr std::size_t kParallelMinEntries = 1 << 15;
+
+/// Entries [k0, k1) of one chunk summed in the order above: g(k, s) adds entry k's share to
+/// the partial sum s (a reference to one of four).
+template <class G>
+void chunkPartials(std::size_t k0, std::size_t k1, Real (&s)[4], G&& g) {
+    s[0] = s[1] = s[2] = s[3] = 0;
+    std::size_t k = k0;
+    for (; k + 4 <= k1; k += 4) {
+        g(k, s[0]);
+        g(k + 1, s[1]);
+        g(k + 2, s[2]);
+        g(k + 3, s[3]);
+    }
+    for (std::size_t u = 0; k < k1; ++k, ++u) g(k, s[u]);
+}
+inline Real combine(const Real (&s)[4]) { return (s[0] + s[1]) + (s[2] + s[3]); }
 
 /// sum_k a_k b_k in the fixed order above.
 Real dot(std::span<const Real> a, std::span<const Real> b);
@@ -31,9 +50,9 @@ Real chunkedSum(std::size_t n, F&& f, std::vector<Real>& partials) {
     for (std::size_t c = 0; c < chunks; ++c) {
         const std::size_t k0 = c * kReductionChunk;
         const std::size_t k1 = k0 + kReductionChunk < n ? k0 + kReductionChunk : n;
-        Real s = 0;
-        for (std::size_t k = k0; k < k1; ++k) s += f(k);
-        part[c] = s;
+        Real s[4];
+        chunkPartials(k0, k1, s, [&f](std::size_t k, Real& acc) { acc += f(k); });
+        part[c] = combine(s);
     }
     Real total = 0;
     for (std::size_t c = 0; c < chunks; ++c) total += part[c];

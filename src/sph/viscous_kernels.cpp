@@ -46,19 +46,17 @@ void slotsOf(const SlotInputs& in, std::size_t i, const SplineLanes<DReal>& spli
         const VReal dy = hn::Sub(yi, bl.load(in.y));
         const VReal r2raw = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
         const MReal near = bl.within(r2raw, zero, rc2);
-        Real* const fw = in.fluidW + b * kLanes;
-        Real* const ww = in.wallW + b * kLanes;
+        Real* const ws = in.w + b * kLanes;
         Real* const wk = in.wallK + b * kLanes;
         if (hn::AllFalse(d, near)) {
-            hn::StoreU(zero, d, fw);
-            hn::StoreU(zero, d, ww);
+            hn::StoreU(zero, d, ws);
             hn::StoreU(zero, d, wk);
             continue;
         }
         const MReal jWall = hn::RebindMask(d, hn::Eq(bl.loadPhase(in.phase), wallPhase));
-        // Fluid-fluid lanes: neither a wall; fluid-wall lanes: one of the two (wall-wall: none).
-        const MReal fluid = iWall ? hn::FirstN(d, 0) : hn::AndNot(jWall, near);
-        const MReal wall = iWall ? hn::AndNot(jWall, near) : hn::And(jWall, near);
+        // Pairs: lanes not wall-wall; fluid-wall lanes: one of the two a wall.
+        const MReal pair = iWall ? hn::AndNot(jWall, near) : near;
+        const MReal wall = iWall ? pair : hn::And(jWall, near);
         const VReal r2 = hn::IfThenElse(near, r2raw, safe2);  // a harmless distance off `near`
         const auto dist = simd::HWY_NAMESPACE::distanceTerms(d, r2, eta2);
         const VReal F = sph::HWY_NAMESPACE::gradFactor(spline, dist.r, dist.ir);
@@ -71,8 +69,7 @@ void slotsOf(const SlotInputs& in, std::size_t i, const SplineLanes<DReal>& spli
         // w = dt m_i m_j (-mu_ij F r^2/(r^2 + eta^2)) /(rho_i rho_j)
         const VReal c = hn::Mul(hn::Mul(hn::Mul(hn::Neg(F), r2), dist.z), muij);
         const VReal w = hn::Mul(hn::Mul(c, hn::Mul(iri, bl.load(in.ir))), hn::Mul(dtmi, mj));
-        hn::StoreU(hn::IfThenElseZero(fluid, w), d, fw);
-        hn::StoreU(hn::IfThenElseZero(wall, w), d, ww);
+        hn::StoreU(hn::IfThenElseZero(pair, w), d, ws);
         const VReal q = hn::Mul(dist.r, spline.invH);
         hn::StoreU(hn::IfThenElseZero(wall, sph::HWY_NAMESPACE::kernelValue(spline, q)), d, wk);
     }
@@ -119,8 +116,40 @@ void apply(const Rows& rows, const Real* HWY_RESTRICT x, Real* HWY_RESTRICT y, s
     }
 }
 
+void applyTwo(const Rows& rows, const Real* HWY_RESTRICT x1, Real* HWY_RESTRICT y1, const Real* HWY_RESTRICT x2,
+              Real* HWY_RESTRICT y2, std::size_t begin, std::size_t end) {
+    // apply's loop for two vectors at once (the same sums in the same order for each): the
+    // entries read once.
+    const std::uint32_t* HWY_RESTRICT col = rows.col;
+    const Real* HWY_RESTRICT w = rows.w;
+    for (std::size_t i = begin; i < end; ++i) {
+        Real a[4][4] = {};  // [sum][x1, y1, x2, y2]
+        std::uint32_t e = rows.start[i];
+        const std::uint32_t eEnd = rows.start[i + 1];
+        auto add = [&](std::uint32_t k, Real (&s)[4]) {
+            const std::size_t j = 2 * std::size_t{col[k]};
+            s[0] += w[k] * x1[j];
+            s[1] += w[k] * x1[j + 1];
+            s[2] += w[k] * x2[j];
+            s[3] += w[k] * x2[j + 1];
+        };
+        for (; e + 4 <= eEnd; e += 4) {
+            add(e, a[0]);
+            add(e + 1, a[1]);
+            add(e + 2, a[2]);
+            add(e + 3, a[3]);
+        }
+        for (; e < eEnd; ++e) add(e, a[0]);
+        const Real di = rows.diag[i];
+        y1[2 * i] = di * x1[2 * i] - ((a[0][0] + a[1][0]) + (a[2][0] + a[3][0]));
+        y1[2 * i + 1] = di * x1[2 * i + 1] - ((a[0][1] + a[1][1]) + (a[2][1] + a[3][1]));
+        y2[2 * i] = di * x2[2 * i] - ((a[0][2] + a[1][2]) + (a[2][2] + a[3][2]));
+        y2[2 * i + 1] = di * x2[2 * i + 1] - ((a[0][3] + a[1][3]) + (a[2][3] + a[3][3]));
+    }
+}
+
 const ViscousKernels* targetKernels() {
-    static const ViscousKernels k{neighbor::HWY_NAMESPACE::kLayout, &slots, &apply};
+    static const ViscousKernels k{neighbor::HWY_NAMESPACE::kLayout, &slots, &apply, &applyTwo};
     return &k;
 }
 

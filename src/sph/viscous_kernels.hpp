@@ -26,10 +26,9 @@ struct SlotInputs {
     const std::uint32_t* batchStart;            ///< particle i's: [batchStart[i], batchStart[i + 1])
     Real rc2, eta2, dt, lx, invLx;              ///< invLx: 1/lx for minimum images (0: a closed box)
     CubicSpline2D kernel;
-    /// Per slot (0 where the lane is unused, out of reach or of another kind of pair):
-    Real* fluidW;  ///< fluid-fluid pairs: w_ij = dt m_i m_j k_ij
-    Real* wallW;   ///< fluid-wall pairs: the same weight
-    Real* wallK;   ///< fluid-wall pairs: the kernel value W_ij (the walls' extrapolation)
+    /// Per slot (0 where the lane is unused or out of reach):
+    Real* w;      ///< fluid-fluid and fluid-wall pairs: w_ij = dt m_i m_j k_ij (wall-wall: 0)
+    Real* wallK;  ///< fluid-wall pairs: the kernel value W_ij (the walls' extrapolation; others 0)
 };
 
 /// Per particle: its pairs need minimum images (1); all its candidates have its mass and
@@ -48,12 +47,16 @@ struct Rows {
 /// development machine the gather instructions were slower than plain loads; compiled per
 /// target for its multiply-adds).
 using ApplyKernel = void (*)(const Rows&, const Real* x, Real* y, std::size_t begin, std::size_t end);
+/// y1 = S x1 and y2 = S x2 in one pass over the rows (each the same bits as ApplyKernel's).
+using ApplyTwoKernel = void (*)(const Rows&, const Real* x1, Real* y1, const Real* x2, Real* y2, std::size_t begin,
+                                std::size_t end);
 
 /// One target's kernels and the layout of the batches the slot kernel reads.
 struct ViscousKernels {
     neighbor::BatchLayout layout;
     SlotKernel slots;
     ApplyKernel apply;
+    ApplyTwoKernel applyTwo;
 };
 
 /// The kernels of target t (one of simd::compiledTargets()).

@@ -83,7 +83,7 @@ void ViscousOperator::refreshRows(const ParticleSet& ps, const neighbor::StripLi
         halfList(none, [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) { add(i, j, k), add(j, i, k); });
     });
     const std::size_t slots = static_cast<std::size_t>(start[n]) * lanes;
-    for (auto* v : {&slotFluidW_, &slotWallW_, &slotWallK_}) v->resize(slots);
+    for (auto* v : {&slotW_, &slotWallK_}) v->resize(slots);
     w_.resize(fluidCol_.size());
     // Each particle's flags for the slot kernel: minimum images, and whether every candidate
     // has its mass and viscosity (materials do not change: once per list build).
@@ -129,8 +129,7 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
     const Real rc = list.cutoff() < kernel.support() ? list.cutoff() : kernel.support();
     const viscous::SlotInputs in{ps.x.data(), ps.y.data(), ps.mass.data(), ps.mu.data(), invRho_.data(),
                                  ps.phase.data(), batches_, batchStart_, rc * rc, eta2, dt, list.box().lx(),
-                                 list.box().invLxImage(), kernel, slotFluidW_.data(), slotWallW_.data(),
-                                 slotWallK_.data()};
+                                 list.box().invLxImage(), kernel, slotW_.data(), slotWallK_.data()};
     const viscous::SlotKernel slotKernel = kernels_->slots;
     const std::uint8_t* flags = flags_.data();
     forRows(n, [&](std::size_t b, std::size_t e) { slotKernel(in, flags, b, e); });
@@ -164,7 +163,7 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
     const Real* m = ps.mass.data();
     forRows(n, [&](std::size_t b, std::size_t e) {
         Real* __restrict w = w_.data();
-        const Real* __restrict sfw = slotFluidW_.data();
+        const Real* __restrict sfw = slotW_.data();
         const std::uint32_t* __restrict fs = fluidSlot_.data();
         for (std::size_t i = b; i < e; ++i) {
             if (phase[i] == kWallPhase) {
@@ -179,7 +178,7 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
             }
             Real dw = 0, bx = 0, by = 0;
             for (std::uint32_t q = wallStart_[i]; q < wallStart_[i + 1]; ++q) {
-                const Real ww = slotWallW_[wallSlot_[q]];
+                const Real ww = slotW_[wallSlot_[q]];
                 const std::uint32_t wl = wallCol_[q];
                 dw += ww;
                 bx += ww * (2.0 * vx[wl] - avgVx_[wl] + own * lagVx[i]);
@@ -200,6 +199,14 @@ void ViscousOperator::apply(std::span<const Real> xs, std::span<Real> ys) {
     forRows(n_, [&](std::size_t b, std::size_t e) { kernel(rows, xs.data(), ys.data(), b, e); });
 }
 
+void ViscousOperator::applyTwo(std::span<const Real> x1, std::span<Real> y1, std::span<const Real> x2,
+                               std::span<Real> y2) {
+    for (std::size_t s : {x1.size(), y1.size(), x2.size(), y2.size()}) RBCSPH_CHECK_EQ(s, 2 * n_);
+    const viscous::ApplyTwoKernel kernel = kernels_->applyTwo;
+    const viscous::Rows rows{fluidStart_.data(), fluidCol_.data(), w_.data(), diag_.data()};
+    forRows(n_, [&](std::size_t b, std::size_t e) { kernel(rows, x1.data(), y1.data(), x2.data(), y2.data(), b, e); });
+}
+
 void ViscousOperator::diagonal(std::span<Real> d) const {
     RBCSPH_CHECK_EQ(d.size(), 2 * n_);
     for (std::size_t i = 0; i < n_; ++i) d[2 * i] = d[2 * i + 1] = diag_[i];
@@ -207,8 +214,8 @@ void ViscousOperator::diagonal(std::span<Real> d) const {
 
 std::size_t ViscousOperator::pairCount() const {
     std::size_t c = 0;
-    for (Real w : slotFluidW_) c += w != 0 ? 1 : 0;
-    return c;
+    for (Real w : w_) c += w != 0 ? 1 : 0;
+    return c / 2;  // each pair in both its rows
 }
 
 solver::CgStats ImplicitViscosity::step(ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel,
@@ -236,14 +243,20 @@ solver::CgStats ImplicitViscosity::step(ParticleSet& ps, const neighbor::StripLi
     // minus dt M K v*), from the warm start d0 = dt a_v. Its tolerance is relative to that
     // right-hand side, the size of the step's viscous change (not to m v*, which would let a
     // slowly relaxing flow stall at an error of tolerance x its relaxation time in steps).
-    sv_.resize(2 * n);
-    op_.apply(x_, sv_);
+    // S v* and the warm start's S d0 in one pass; the solve starts from r0 = b - S d0.
+    for (auto* v : {&sv_, &sd_, &r0_}) v->resize(2 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool wall = ps.phase[i] == kWallPhase;
+        d_[2 * i] = wall ? 0.0 : dt * ps.avx[i];
+        d_[2 * i + 1] = wall ? 0.0 : dt * ps.avy[i];
+    }
+    op_.applyTwo(x_, sv_, d_, sd_);
     for (std::size_t i = 0; i < n; ++i) {
         const bool wall = ps.phase[i] == kWallPhase;
         b_[2 * i] = wall ? 0.0 : ps.mass[i] * x_[2 * i] + wr[2 * i] - sv_[2 * i];
         b_[2 * i + 1] = wall ? 0.0 : ps.mass[i] * x_[2 * i + 1] + wr[2 * i + 1] - sv_[2 * i + 1];
-        d_[2 * i] = wall ? 0.0 : dt * ps.avx[i];
-        d_[2 * i + 1] = wall ? 0.0 : dt * ps.avy[i];
+        r0_[2 * i] = b_[2 * i] - sd_[2 * i];
+        r0_[2 * i + 1] = b_[2 * i + 1] - sd_[2 * i + 1];
     }
     // The floor: a residual below kAbsoluteFloor ||M v*|| stops the solve even where the
     // increment's right-hand side is round-off (a steady flow); the error it lets through is at
@@ -252,7 +265,7 @@ solver::CgStats ImplicitViscosity::step(ParticleSet& ps, const neighbor::StripLi
     for (std::size_t i = 0; i < n; ++i) mv2 += ps.mass[i] * ps.mass[i] * (x_[2 * i] * x_[2 * i] + x_[2 * i + 1] * x_[2 * i + 1]);
     solver::CgSettings cg = settings;
     cg.absoluteResidual = kAbsoluteFloor * std::sqrt(mv2);
-    const solver::CgStats st = solver::solveCg(op_, b_, d_, cg, work_);
+    const solver::CgStats st = solver::solveCg(op_, b_, d_, cg, work_, r0_);
     const Real invDt = 1.0 / dt;
     for (std::size_t i = 0; i < n; ++i) {
         if (ps.phase[i] == kWallPhase) continue;

@@ -76,6 +76,8 @@ public:
     /// 2 n: (x, y) of particle 0, of particle 1, ...
     std::size_t size() const override { return 2 * n_; }
     void apply(std::span<const Real> x, std::span<Real> y) override;
+    /// y1 = S x1 and y2 = S x2 in one pass (each the same bits as apply's).
+    void applyTwo(std::span<const Real> x1, std::span<Real> y1, std::span<const Real> x2, std::span<Real> y2);
     void diagonal(std::span<Real> d) const override;
     /// The walls' part of b: sum_{j wall} w_ij v~_j for each particle (x, y of particle i at 2i, 2i + 1).
     const std::vector<Real>& wallRhs() const noexcept { return wallRhs_; }
@@ -106,7 +108,7 @@ private:
     std::vector<std::uint32_t> fluidStart_, fluidCol_, fluidSlot_, wallStart_, wallCol_, wallSlot_;
     // Per assemble: the slots' weights (sph/viscous_kernels.hpp), every fluid entry's weight in
     // row order (the product's matrix entries, 0 out of reach), the walls' <v>_w, 1/rho.
-    std::vector<Real> slotFluidW_, slotWallW_, slotWallK_, w_, avgVx_, avgVy_, invRho_;
+    std::vector<Real> slotW_, slotWallK_, w_, avgVx_, avgVy_, invRho_;
 };
 
 /// The implicit viscous step of a Simulation: assemble, right-hand side and warm start from the
@@ -129,7 +131,7 @@ public:
 private:
     ViscousOperator op_;
     solver::CgWorkspace work_;
-    std::vector<Real> b_, x_, d_, sv_;
+    std::vector<Real> b_, x_, d_, sv_, sd_, r0_;
 };
 
 }  // namespace rbcsph::sph

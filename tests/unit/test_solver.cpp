@@ -120,6 +120,29 @@ TEST(ConjugateGradients, WarmStartZeroRightHandSideAndFailureAreReported) {
     EXPECT_LT(st.residual, 1.0);
 }
 
+TEST(ConjugateGradients, AGivenInitialResidualSavesAProductAndChangesNothingElse) {
+    // The caller's r0 = b - A x0 (ImplicitViscosity computes A x0 with another product): the
+    // same iterates, count and residual bit for bit as the solver's own r0, one product fewer.
+    Tridiagonal A(3000);
+    const auto b = randomVector(3000, 6), x0 = randomVector(3000, 7);
+    std::vector<Real> ax(3000), r0(3000);
+    A.apply(x0, ax);
+    for (std::size_t k = 0; k < 3000; ++k) r0[k] = b[k] - ax[k];
+    solver::CgWorkspace w;
+    std::vector<Real> x = x0, y = x0;
+    A.products = 0;
+    const auto own = solver::solveCg(A, b, x, {1e-9, 500}, w);
+    const long ownProducts = A.products;
+    A.products = 0;
+    const auto given = solver::solveCg(A, b, y, {1e-9, 500}, w, r0);
+    EXPECT_TRUE(own.converged);
+    EXPECT_GT(own.iterations, 5);
+    EXPECT_EQ(given.iterations, own.iterations);
+    EXPECT_EQ(given.residual, own.residual);
+    EXPECT_TRUE(x == y);
+    EXPECT_EQ(A.products, ownProducts - 1);
+}
+
 TEST(ConjugateGradients, AbsoluteFloorStopsWhereTheRelativeRuleWouldChaseRoundOff) {
     // CgSettings::absoluteResidual: the solve stops once ||r|| <= max(tol ||b||, floor). A floor
     // above the initial residual stops it before any iteration (converged, x untouched); a floor
@@ -153,12 +176,14 @@ TEST(FixedOrderSums, DotAndTheSolveDoNotDependOnTheThreadCount) {
     const std::size_t n = 300000;
     ASSERT_GT(n, solver::kParallelMinEntries);
     const auto a = randomVector(n, 3), b = randomVector(n, 4);
+    // The order of solver/reduction.hpp, written out: per chunk four partial sums of the
+    // entries 0, 1, 2, 3 mod 4 from the chunk's start, (s0 + s1) + (s2 + s3), chunks in order.
     Real serial = 0;
     for (std::size_t c = 0; c * solver::kReductionChunk < n; ++c) {
-        Real s = 0;
-        for (std::size_t k = c * solver::kReductionChunk; k < std::min(n, (c + 1) * solver::kReductionChunk); ++k)
-            s += a[k] * b[k];
-        serial += s;
+        Real s[4] = {0, 0, 0, 0};
+        const std::size_t k0 = c * solver::kReductionChunk;
+        for (std::size_t k = k0; k < std::min(n, (c + 1) * solver::kReductionChunk); ++k) s[(k - k0) % 4] += a[k] * b[k];
+        serial += (s[0] + s[1]) + (s[2] + s[3]);
     }
     const int before = omp_get_max_threads();
     std::vector<Real> xs[2];

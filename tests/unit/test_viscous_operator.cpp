@@ -172,6 +172,24 @@ TEST(ViscousOperator, EveryTargetGivesTheSameOperatorToRoundOff) {
     }
 }
 
+TEST(ViscousOperator, ProductOfTwoVectorsInOnePassIsTwoProducts) {
+    // applyTwo (ImplicitViscosity's S v* and S d0 in one pass) gives each product's bits, on
+    // every target: the same sums in the same order.
+    State s;
+    const auto x1 = randomFluidVector(s, 7), x2 = randomFluidVector(s, 8);
+    const std::size_t n = s.ps.size();
+    for (simd::Target target : simd::availableTargets()) {
+        SCOPED_TRACE(simd::targetName(target));
+        sph::ViscousOperator op(target);
+        op.assemble(s.ps, s.list, sph::CubicSpline2D(s.fp.h), s.eta2(), kDt);
+        std::vector<Real> y1(2 * n), y2(2 * n), z1(2 * n), z2(2 * n);
+        op.apply(x1, y1);
+        op.apply(x2, y2);
+        op.applyTwo(x1, z1, x2, z2);
+        EXPECT_TRUE(y1 == z1 && y2 == z2);
+    }
+}
+
 TEST(ViscousOperator, IsTheExplicitPairLoopsLaplacian) {
     // With the walls' extrapolation taken from the velocities themselves, S v - b = m v -
     // dt m a_visc for every fluid particle, a_visc the viscous acceleration of FluidForces (the
