@@ -122,6 +122,13 @@ void Simulation::step() {
     };
     PhaseClock clock(timers_);
     Real moved2 = 0, bad = 0;
+    // Particle shifting runs inside the region at the step's end when nothing follows the second
+    // kick (the explicit viscous step) and the kick's screen passed; otherwise after the guards
+    // and the implicit solve, as its own region.
+    const bool shiftDue = shifting_ && shifting_->due(nextStep);
+    const bool shiftInRegion = shiftDue && !implicitViscosity;
+    bool shifted = false;
+    sph::ShiftResult shift;
     // A throw inside the region (a guard before a rebuild, a force term) must not leave it:
     // kept, the rest of the step skipped by every thread, and rethrown after the region.
     std::exception_ptr failed;
@@ -193,8 +200,23 @@ void Simulation::step() {
                 bad += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
                                                      std::min(n, (c + 1) * simd::kChunk), target);
         }
+        if (shiftInRegion && !failed) {
+#pragma omp barrier
+            // `bad` is complete after the barrier; a failed screen leaves the shift to after
+            // the guards (which then stop the run).
+            clock.lap(tIntegrate_);
+            if (bad == 0) {
+                const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
+#pragma omp master
+                {
+                    shift = r;
+                    shifted = true;
+                }
+                clock.lap(tRegularisation_);
+            }
+        }
     }
-    clock.lap(tIntegrate_);
+    clock.lap(shiftInRegion ? tRegularisation_ : tIntegrate_);
     if (failed) std::rethrow_exception(failed);
     cachesCurrent_ = true;
     {
@@ -207,11 +229,19 @@ void Simulation::step() {
     }
     // Regularisation: the fluid particles shifted on the list the forces used (valid here); the
     // next drift measures the shift with its own displacement since the list's build.
-    if (shifting_ && shifting_->due(step_)) {
+    if (shiftDue && !shifted) {
         ScopedTimer t(timers_, tRegularisation_);
-        const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
-        shiftsCapped_ += static_cast<long long>(r.capped);
-        densityOffsetTotal_ += r.densityOffset;
+#pragma omp parallel if (n >= kParallelMinParticles)
+        {
+            const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
+#pragma omp master
+            shift = r;
+        }
+        shifted = true;
+    }
+    if (shifted) {
+        shiftsCapped_ += static_cast<long long>(shift.capped);
+        densityOffsetTotal_ += shift.densityOffset;
     }
 }
 

@@ -1,11 +1,43 @@
 #include "sph/shifting_sun2017.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 
 namespace rbcsph::sph {
 
 namespace {
 constexpr auto kWall = static_cast<std::int32_t>(Phase::Wall);
+/// Particles per chunk of the fixed-order sums of the volume constraint (any thread count: the
+/// same chunks, each summed in index order, the chunks' sums added in chunk order).
+constexpr std::size_t kSumChunk = 256;
+
+/// The volume constraint's three sums over the non-wall particles of [i0, i1): sum m/rho,
+/// sum m/rho0, sum m/rho^2.
+void volumeSums(const ParticleSet& ps, std::size_t i0, std::size_t i1, Real* out) {
+    Real volume = 0, reference = 0, slope = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        if (ps.phase[i] == kWall) continue;
+        const Real v = ps.mass[i] / ps.rho[i];
+        volume += v;
+        reference += ps.mass[i] / ps.rho0[i];
+        slope += v / ps.rho[i];
+    }
+    out[0] = volume;
+    out[1] = reference;
+    out[2] = slope;
+}
+
+/// The offset from the chunks' sums (3 per chunk), added in chunk order.
+Real offsetFromSums(const Real* sums, std::size_t chunks) {
+    Real volume = 0, reference = 0, slope = 0;
+    for (std::size_t c = 0; c < chunks; ++c) {
+        volume += sums[3 * c];
+        reference += sums[3 * c + 1];
+        slope += sums[3 * c + 2];
+    }
+    return slope > 0 ? (volume - reference) / slope : 0.0;
+}
 }  // namespace
 
 ShiftingSun2017::ShiftingSun2017(ShiftingParams params, CubicSpline2D kernel)
@@ -23,10 +55,19 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     RBCSPH_CHECK_GE(list.cutoff(), kernel_.support() * (1.0 - 1e-12));
     const std::size_t n = ps.size();
-    sx_.assign(n, 0.0);
-    sy_.assign(n, 0.0);
-    vol_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) vol_[i] = ps.mass[i] / ps.rho[i];
+    // Called by every thread of a parallel region (or by one, outside any): the loops below are
+    // shared out (orphaned `omp for`), each followed by its barrier.
+#pragma omp single
+    {
+        sx_.resize(n);
+        sy_.resize(n);
+        vol_.resize(n);
+    }
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+        vol_[i] = ps.mass[i] / ps.rho[i];
+        sx_[i] = sy_[i] = 0;
+    }
     const Real* x = ps.x.data();
     const Real* y = ps.y.data();
     const Real* vol = vol_.data();
@@ -78,39 +119,53 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
     // Even blocks at the same time, then odd ones: the order of every sum is the list's alone.
     const auto blocks = static_cast<long long>(list.blockCount());
     for (long long colour = 0; colour < 2; ++colour) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+#pragma omp for schedule(static)
         for (long long b = colour; b < blocks; b += 2)
             block(list.blockBegin(static_cast<std::size_t>(b)), list.blockBegin(static_cast<std::size_t>(b) + 1));
     }
 }
 
 Real volumeDensityOffset(const ParticleSet& ps) {
-    Real volume = 0, reference = 0, slope = 0;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (ps.phase[i] == kWall) continue;
-        const Real v = ps.mass[i] / ps.rho[i];
-        volume += v;
-        reference += ps.mass[i] / ps.rho0[i];
-        slope += v / ps.rho[i];
-    }
-    return slope > 0 ? (volume - reference) / slope : 0.0;
+    const std::size_t chunks = (ps.size() + kSumChunk - 1) / kSumChunk;
+    std::vector<Real> sums(3 * chunks);
+    for (std::size_t c = 0; c < chunks; ++c) volumeSums(ps, c * kSumChunk, std::min(ps.size(), (c + 1) * kSumChunk), &sums[3 * c]);
+    return offsetFromSums(sums.data(), chunks);
 }
 
 ShiftResult ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) const {
     RBCSPH_CHECK_EQ(sx_.size(), ps.size());
+    const std::size_t n = ps.size(), chunks = (n + kSumChunk - 1) / kSumChunk;
     const Real dTau = params_.diffusivity * tau;
-    ShiftResult out;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (!params_.shifted[static_cast<std::size_t>(ps.phase[i])]) continue;
-        Real dx = 0, dy = 0;
-        if (shiftFromSum(sx_[i], sy_[i], dTau, params_.maxShift, dx, dy)) ++out.capped;
-        ps.x[i] = box.wrapXOnce(ps.x[i] + dx);
-        ps.y[i] += dy;
+    // Every thread of a region (or one), as computeSums: the chunks shared out, each thread then
+    // adds the chunks' sums in chunk order itself (the same result on every thread).
+#pragma omp single
+    {
+        sums_.resize(3 * chunks);
+        capped_.resize(chunks);
     }
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+        const std::size_t i0 = c * kSumChunk, i1 = std::min(n, i0 + kSumChunk);
+        std::size_t capped = 0;
+        for (std::size_t i = i0; i < i1; ++i) {
+            if (!params_.shifted[static_cast<std::size_t>(ps.phase[i])]) continue;
+            Real dx = 0, dy = 0;
+            if (shiftFromSum(sx_[i], sy_[i], dTau, params_.maxShift, dx, dy)) ++capped;
+            ps.x[i] = box.wrapXOnce(ps.x[i] + dx);
+            ps.y[i] += dy;
+        }
+        capped_[c] = capped;
+        // The volume constraint's sums need only masses and densities, which the shift keeps.
+        if (params_.conserveVolume) volumeSums(ps, i0, i1, &sums_[3 * c]);
+    }
+    ShiftResult out;
+    for (std::size_t c = 0; c < chunks; ++c) out.capped += capped_[c];
     if (params_.conserveVolume) {
-        out.densityOffset = volumeDensityOffset(ps);
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            if (ps.phase[i] != kWall) ps.rho[i] += out.densityOffset;
+        out.densityOffset = offsetFromSums(sums_.data(), chunks);
+        const Real offset = out.densityOffset;
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+            if (ps.phase[i] != kWall) ps.rho[i] += offset;
     }
     return out;
 }

@@ -61,7 +61,9 @@ struct ShiftResult {
 };
 
 /// The uniform density offset (kg/m^3) that brings sum m/rho over the non-wall particles back
-/// to sum m/rho0 (one Newton step; exact to second order in the drift). Sums in index order.
+/// to sum m/rho0 (one Newton step; exact to second order in the drift). Sums in a fixed order
+/// (chunks of 256 particles in index order, the chunks' sums in chunk order), the same as
+/// ShiftingSun2017::apply's on any number of threads.
 Real volumeDensityOffset(const ParticleSet& ps);
 
 /// Sun et al. 2017's default A in D = A h U: CFL Ma (2h)^2 = 4 h U dt for one step of dt.
@@ -99,9 +101,14 @@ public:
     /// The concentration-gradient sums of every particle (sx, sy; walls' own are not needed and
     /// left 0) over the list's half list. Precondition: the list is valid for the current
     /// positions (cutoff >= 2h).
+    ///
+    /// computeSums, apply and shift are called either by one thread outside any parallel region
+    /// or by every thread of one (Simulation::step's): their loops are orphaned `omp for`s,
+    /// shared out between the region's threads; the results are the same bits either way.
     void computeSums(const ParticleSet& ps, const neighbor::StripList& list);
     /// Move the shifted phases by -D tau s (capped), x wrapped into the box; tau in s. Then,
-    /// with `conserveVolume`, offset every non-wall density by volumeDensityOffset.
+    /// with `conserveVolume`, offset every non-wall density by volumeDensityOffset. Every
+    /// calling thread gets the same result.
     ShiftResult apply(ParticleSet& ps, const Box& box, Real tau) const;
     /// One call of both (the Simulation's step phase).
     ShiftResult shift(ParticleSet& ps, const neighbor::StripList& list, Real tau) {
@@ -116,6 +123,8 @@ private:
     CubicSpline2D kernel_;
     Real invWdx_;
     std::vector<Real> sx_, sy_, vol_;
+    mutable std::vector<Real> sums_;           ///< apply's: the volume sums per chunk
+    mutable std::vector<std::size_t> capped_;  ///< apply's: capped shifts per chunk
 };
 
 }  // namespace rbcsph::sph

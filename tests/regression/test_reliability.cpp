@@ -203,17 +203,22 @@ TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResults) {
 
 TEST(Determinism, OneAndTwoThreadsGiveBitIdenticalResultsWithParticleShifting) {
     // The shear cell (2,416 particles: the loops run in parallel) with its default particle
-    // shifting (sph/shifting_sun2017.cpp: a half-list pass of its own, blocks in two colours):
-    // 460 steps, 23 shifts. Bound: 0 ulp, as above.
-    const std::vector<std::string> args{"--set", "time.end=4e-6", "--set", "output.interval=1e-6", "--set",
-                                        "output.cell_interval=1e-6", "--no-plots"};
-    const fs::path one = scratch("s1"), two = scratch("s2");
-    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", one.string(), "--threads", "1"}, args), one.string() + ".log"),
-              0);
-    ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", two.string(), "--threads", "2"}, args), two.string() + ".log"),
-              0);
-    EXPECT_NE(slurp(one / "summary.json").find("\"regularisation\": \"shifting\""), std::string::npos);
-    expectSameOutputs(one, two);
+    // shifting (sph/shifting_sun2017.cpp: a half-list pass of its own, blocks in two colours,
+    // the volume constraint's sums in fixed chunks), 4 us, with both viscous steps: the implicit
+    // one (the shift after the solve, a parallel region of its own) and the explicit one (the
+    // shift inside the step's region, shared out between its threads). Bound: 0 ulp, as above.
+    for (const std::string step : {"implicit", "explicit"}) {
+        SCOPED_TRACE(step);
+        const std::vector<std::string> args{"--set", "time.end=4e-6", "--set", "output.interval=1e-6", "--set",
+                                            "output.cell_interval=1e-6", "--set", "time.viscosity=" + step, "--no-plots"};
+        const fs::path one = scratch("s1" + step), two = scratch("s2" + step);
+        ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", one.string(), "--threads", "1"}, args), one.string() + ".log"),
+                  0);
+        ASSERT_EQ(run(with({"run", kCases + "shear.toml", "--out", two.string(), "--threads", "2"}, args), two.string() + ".log"),
+                  0);
+        EXPECT_NE(slurp(one / "summary.json").find("\"regularisation\": \"shifting\""), std::string::npos);
+        expectSameOutputs(one, two);
+    }
 }
 
 TEST(Restart, ExtendingAFinishedRunWithALaterEndEqualsTheLongerRun) {
