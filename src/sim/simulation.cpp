@@ -122,12 +122,12 @@ void Simulation::step() {
     };
     PhaseClock clock(timers_);
     Real moved2 = 0, bad = 0;
-    // Particle shifting runs inside the region at the step's end when nothing follows the second
-    // kick (the explicit viscous step) and the kick's screen passed; otherwise after the guards
-    // and the implicit solve, as its own region.
+    // The implicit viscous solve and particle shifting run inside the region after the second
+    // kick when its screen passed (the solve first, the shift only after a converged solve);
+    // otherwise after the guards, each in a region of its own (the guards then stop the run).
     const bool shiftDue = shifting_ && shifting_->due(nextStep);
-    const bool shiftInRegion = shiftDue && !implicitViscosity;
-    bool shifted = false;
+    const bool tailInRegion = implicitViscosity || shiftDue;
+    bool shifted = false, solved = false;
     sph::ShiftResult shift;
     // A throw inside the region (a guard before a rebuild, a force term) must not leave it:
     // kept, the rest of the step skipped by every thread, and rethrown after the region.
@@ -145,7 +145,7 @@ void Simulation::step() {
     // pair of blocks updated in the first; the force terms (one thread); the second kick with
     // its screen. Five synchronisations a step (six with force terms), the region's start and
     // end included: each costs ~2 us on the development machine. The implicit viscous solve
-    // follows the region (its products and sums have parallel loops of their own).
+    // and the shift follow in the same region (their loops shared out, core/team.hpp).
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
 #pragma omp for schedule(static) reduction(max : moved2)
@@ -200,12 +200,22 @@ void Simulation::step() {
                 bad += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
                                                      std::min(n, (c + 1) * simd::kChunk), target);
         }
-        if (shiftInRegion && !failed) {
+        if (tailInRegion && !failed) {
 #pragma omp barrier
-            // `bad` is complete after the barrier; a failed screen leaves the shift to after
-            // the guards (which then stop the run).
+            // `bad` is complete after the barrier.
             clock.lap(tIntegrate_);
-            if (bad == 0) {
+            bool converged = true;
+            if (bad == 0 && implicitViscosity) {
+                const solver::CgStats st = solveViscosityTeam();
+                converged = st.converged;
+#pragma omp master
+                {
+                    lastViscous_ = st;
+                    solved = true;
+                }
+                clock.lap(tViscosity_);
+            }
+            if (bad == 0 && shiftDue && converged) {
                 const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
 #pragma omp master
                 {
@@ -216,7 +226,7 @@ void Simulation::step() {
             }
         }
     }
-    clock.lap(shiftInRegion ? tRegularisation_ : tIntegrate_);
+    clock.lap(tailInRegion ? tRegularisation_ : tIntegrate_);
     if (failed) std::rethrow_exception(failed);
     cachesCurrent_ = true;
     {
@@ -225,7 +235,15 @@ void Simulation::step() {
     }
     if (implicitViscosity) {
         ScopedTimer t(timers_, tViscosity_);
-        solveViscosity();
+        if (!solved) {
+#pragma omp parallel if (n >= kParallelMinParticles)
+            {
+                const solver::CgStats st = solveViscosityTeam();
+#pragma omp master
+                lastViscous_ = st;
+            }
+        }
+        accountViscousSolve();
     }
     // Regularisation: the fluid particles shifted on the list the forces used (valid here); the
     // next drift measures the shift with its own displacement since the list's build.
@@ -263,10 +281,13 @@ void Simulation::addLaggedViscousAcceleration(std::size_t begin, std::size_t end
     }
 }
 
-void Simulation::solveViscosity() {
+solver::CgStats Simulation::solveViscosityTeam() {
     const sph::FluidParams& fp = fluid_.params();
-    lastViscous_ = viscous_.step(ps_, list_, fluid_.kernel(), fp.etaFactor * fp.h * fp.h, params_.dt,
-                                 params_.viscousSolver, 0.5, vStartX_.data(), vStartY_.data());
+    return viscous_.stepTeam(ps_, list_, fluid_.kernel(), fp.etaFactor * fp.h * fp.h, params_.dt,
+                             params_.viscousSolver, 0.5, vStartX_.data(), vStartY_.data());
+}
+
+void Simulation::accountViscousSolve() {
     ++viscousTotals_.solves;
     viscousTotals_.iterations += lastViscous_.iterations;
     viscousTotals_.maxIterations = std::max(viscousTotals_.maxIterations, lastViscous_.iterations);

@@ -134,8 +134,11 @@ private:
     void rebuildNeighbours();
     /// The fluid's and the walls' caches of a new list (serial), after each build.
     void prepareCaches();
-    /// The implicit viscous step (throws InstabilityError when the solve does not converge).
-    void solveViscosity();
+    /// The implicit viscous step, by every thread of the caller's team (core/team.hpp).
+    solver::CgStats solveViscosityTeam();
+    /// The last solve (lastViscous_) into the run's totals; throws InstabilityError when it did
+    /// not converge.
+    void accountViscousSolve();
     /// a += a_v of the last solve (avx, avy) and v^n kept (vStartX_, vStartY_) for particles
     /// [begin, end), before the first kick (vStartX_, vStartY_ sized first).
     void addLaggedViscousAcceleration(std::size_t begin, std::size_t end);

@@ -4,19 +4,19 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/team.hpp"
 #include "solver/reduction.hpp"
 
 namespace rbcsph::solver {
 
 namespace {
-/// One pass over [0, n) that writes through f(k, s0, s1) and sums two quantities per entry, each
-/// in the fixed order of reduction.hpp.
+/// One pass over [0, n) in the fixed chunks of reduction.hpp, shared out between the team's
+/// threads: f(k, s0, s1) writes entry k and adds to two sums, each chunk's in the fixed order;
+/// then every thread adds the chunks' sums (partials: 2 per chunk) in chunk order itself.
 template <class F>
-void chunkedPass2(std::size_t n, std::vector<Real>& partials, Real& s0, Real& s1, F&& f) {
+void teamPass2(std::size_t n, Real* part, Real& s0, Real& s1, F&& f) {
     const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
-    partials.assign(2 * chunks, 0.0);
-    Real* part = partials.data();
-#pragma omp parallel for schedule(static) if (n >= kParallelMinEntries)
+#pragma omp for schedule(static)
     for (std::size_t c = 0; c < chunks; ++c) {
         const std::size_t k0 = c * kReductionChunk;
         const std::size_t k1 = k0 + kReductionChunk < n ? k0 + kReductionChunk : n;
@@ -39,26 +39,53 @@ void chunkedPass2(std::size_t n, std::vector<Real>& partials, Real& s0, Real& s1
         s1 += part[2 * c + 1];
     }
 }
-}  // namespace
 
-CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, const CgSettings& settings,
-                CgWorkspace& w, std::span<const Real> initialResidual) {
-    const std::size_t n = A.size();
-    RBCSPH_CHECK_EQ(b.size(), n);
-    RBCSPH_CHECK_EQ(x.size(), n);
-    RBCSPH_CHECK_GT(settings.tolerance, 0.0);
-    for (auto* v : {&w.r, &w.z, &w.p, &w.q, &w.invDiag}) v->resize(n);
-    A.diagonal(w.invDiag);
-    Real* __restrict id = w.invDiag.data();
-    for (std::size_t k = 0; k < n; ++k) {
-        RBCSPH_CHECK_GT(id[k], 0.0);  // an SPD operator has a positive diagonal
-        id[k] = 1.0 / id[k];
+/// sum_k f(k) the same way (partials: 2 per chunk, the second unused).
+template <class F>
+Real teamSum(std::size_t n, Real* part, F&& f) {
+    Real s = 0, unused = 0;
+    teamPass2(n, part, s, unused, [&f](std::size_t k, Real& a, Real&) { a += f(k); });
+    return s;
+}
+
+/// y = A x by the team: an operator that shares its product out itself, or one thread.
+void teamApply(LinearOperator& A, std::span<const Real> x, std::span<Real> y) {
+    if (A.sharesWork()) {
+        A.apply(x, y);
+        return;
     }
+#pragma omp single
+    A.apply(x, y);
+}
+
+/// The solve, run by every thread of a team (or by one): the same iterates on every thread.
+/// Two buffers of partial sums in turn (the dot products', the fused pass's), so that no thread
+/// writes a buffer another may still be reading.
+CgStats solveTeam(LinearOperator& A, std::span<const Real> b, std::span<Real> x, const CgSettings& settings,
+                  CgWorkspace& w, std::span<const Real> initialResidual) {
+    const std::size_t n = A.size();
+    const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
+    bool positive = true;
+#pragma omp single copyprivate(positive)
+    {
+        for (auto* v : {&w.r, &w.z, &w.p, &w.q, &w.invDiag}) v->resize(n);
+        w.partials.assign(4 * chunks, 0.0);
+        A.diagonal(w.invDiag);
+        for (Real& d : w.invDiag) {
+            positive = positive && d > 0;
+            d = 1.0 / d;
+        }
+    }
+    RBCSPH_CHECK(positive && "an SPD operator has a positive diagonal");
+    Real* __restrict partA = w.partials.data();
+    Real* __restrict partB = w.partials.data() + 2 * chunks;
+    Real* __restrict id = w.invDiag.data();
     const Real* __restrict bp = b.data();
-    const Real bb = chunkedSum(n, [bp](std::size_t k) { return bp[k] * bp[k]; }, w.partials);
+    const Real bb = teamSum(n, partA, [bp](std::size_t k) { return bp[k] * bp[k]; });
     CgStats st;
     if (bb == 0) {
-        for (Real& v : x) v = 0;
+#pragma omp for schedule(static)
+        for (std::size_t k = 0; k < n; ++k) x[k] = 0;
         st.converged = true;
         return st;
     }
@@ -70,10 +97,10 @@ CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, c
     // r = b - A x0 (given, or computed here), z = M^-1 r, p = z.
     const bool given = !initialResidual.empty();
     if (given) RBCSPH_CHECK_EQ(initialResidual.size(), n);
-    else A.apply(x, w.q);
+    else teamApply(A, x, w.q);
     const Real* __restrict r0 = initialResidual.data();
     Real rr = 0, rz = 0;
-    chunkedPass2(n, w.partials, rr, rz, [&](std::size_t k, Real& a, Real& c) {
+    teamPass2(n, partB, rr, rz, [&](std::size_t k, Real& a, Real& c) {
         const Real rk = given ? r0[k] : bp[k] - q[k];
         const Real zk = id[k] * rk;
         r[k] = rk;
@@ -86,13 +113,13 @@ CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, c
                                settings.absoluteResidual * settings.absoluteResidual);
     while (!(rr <= tol2)) {
         if (st.iterations >= settings.maxIterations || !std::isfinite(rr)) break;
-        A.apply(w.p, w.q);
+        teamApply(A, w.p, w.q);
         ++st.iterations;
-        const Real pq = chunkedSum(n, [p, q](std::size_t k) { return p[k] * q[k]; }, w.partials);
+        const Real pq = teamSum(n, partA, [p, q](std::size_t k) { return p[k] * q[k]; });
         if (!(pq > 0) || !std::isfinite(pq)) break;  // not positive definite, or NaN
         const Real alpha = rz / pq;
         Real rzNew = 0;
-        chunkedPass2(n, w.partials, rr, rzNew, [&](std::size_t k, Real& a, Real& c) {
+        teamPass2(n, partB, rr, rzNew, [&](std::size_t k, Real& a, Real& c) {
             xp[k] += alpha * p[k];
             const Real rk = r[k] - alpha * q[k];
             const Real zk = id[k] * rk;
@@ -103,12 +130,21 @@ CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, c
         });
         const Real beta = rzNew / rz;
         rz = rzNew;
-#pragma omp parallel for simd schedule(static) if (n >= kParallelMinEntries)
+#pragma omp for simd schedule(static)
         for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
     }
     st.residual = std::sqrt(rr / bb);
     st.converged = rr <= tol2;
     return st;
+}
+}  // namespace
+
+CgStats solveCg(LinearOperator& A, std::span<const Real> b, std::span<Real> x, const CgSettings& settings,
+                CgWorkspace& w, std::span<const Real> initialResidual) {
+    RBCSPH_CHECK_EQ(b.size(), A.size());
+    RBCSPH_CHECK_EQ(x.size(), A.size());
+    RBCSPH_CHECK_GT(settings.tolerance, 0.0);
+    return asTeam(A.size() >= kParallelMinEntries, [&] { return solveTeam(A, b, x, settings, w, initialResidual); });
 }
 
 }  // namespace rbcsph::solver

@@ -16,8 +16,9 @@ namespace rbcsph::solver {
 
 /// Entries per chunk of a fixed-order sum.
 inline constexpr std::size_t kReductionChunk = 1024;
-/// Vectors shorter than this are reduced by one thread: the chunks are the same, so the result
-/// is too; only the fork/join cost is saved.
+/// solveCg and dot called from serial code open a parallel region only from this size on (the
+/// chunks are the same, so the result is too; only the fork/join cost is saved). Called by
+/// every thread of a region, the solver shares its loops out whatever the size (core/team.hpp).
 inline constexpr std::size_t kParallelMinEntries = 1 << 15;
 
 /// Entries [k0, k1) of one chunk summed in the order above: g(k, s) adds entry k's share to

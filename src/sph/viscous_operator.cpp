@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/team.hpp"
 
 namespace rbcsph::sph {
 
@@ -14,12 +15,12 @@ constexpr Real kAbsoluteFloor = 1e-9;
 /// from its own entries alone).
 constexpr std::size_t kRowsPerItem = 256;
 
-/// f(begin, end) over [0, n) in items of kRowsPerItem rows, on the threads from
-/// kViscousParallelMinParticles rows on.
+/// f(begin, end) over [0, n) in items of kRowsPerItem rows, shared out between the team's
+/// threads (core/team.hpp), with the barrier at its end.
 template <class F>
 void forRows(std::size_t n, F&& f) {
     const std::size_t items = (n + kRowsPerItem - 1) / kRowsPerItem;
-#pragma omp parallel for schedule(static) if (n >= kViscousParallelMinParticles)
+#pragma omp for schedule(static)
     for (std::size_t c = 0; c < items; ++c) f(c * kRowsPerItem, std::min(n, (c + 1) * kRowsPerItem));
 }
 
@@ -108,23 +109,36 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
                                Real eta2, Real dt, const Real* lagVx, const Real* lagVy) {
     RBCSPH_CHECK_EQ(list.size(), ps.size());
     RBCSPH_CHECK_GE(list.cutoff(), kernel.support() * (1.0 - 1e-12));
+    asTeam(ps.size() >= kViscousParallelMinParticles, [&] {
+        assembleTeam(ps, list, kernel, eta2, dt, lagVx, lagVy);
+        return 0;
+    });
+}
+
+void ViscousOperator::assembleTeam(const ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel,
+                                   Real eta2, Real dt, const Real* lagVx, const Real* lagVy) {
     const std::size_t n = ps.size();
-    if (generation_ != list.generation() || fluidStart_.size() != n + 1) refreshRows(ps, list);
-    if (!ownBatches_) batches_ = list.batches(0), batchStart_ = list.batchStarts();  // the list may have moved
+#pragma omp single
+    {
+        if (generation_ != list.generation() || fluidStart_.size() != n + 1) refreshRows(ps, list);
+        if (!ownBatches_) batches_ = list.batches(0), batchStart_ = list.batchStarts();  // the list may have moved
+        n_ = n;
+        diag_.resize(n);
+        wallRhs_.resize(2 * n);
+        invRho_.resize(n);
+        avgVx_.resize(n);
+        avgVy_.resize(n);
+    }
     if (lagVx == nullptr) lagVx = ps.vx.data();
     if (lagVy == nullptr) lagVy = ps.vy.data();
-    n_ = n;
-    diag_.resize(n);
-    wallRhs_.resize(2 * n);
-    invRho_.resize(n);
-    avgVx_.assign(n, 0.0);
-    avgVy_.assign(n, 0.0);
-    {
+    forRows(n, [&](std::size_t b, std::size_t e) {
         const Real* __restrict rho = ps.rho.data();
         Real* __restrict irw = invRho_.data();
-#pragma omp simd
-        for (std::size_t i = 0; i < n; ++i) irw[i] = 1.0 / rho[i];
-    }
+        for (std::size_t i = b; i < e; ++i) {
+            irw[i] = 1.0 / rho[i];
+            avgVx_[i] = avgVy_[i] = 0;
+        }
+    });
     // The pair weights, slot by slot (sph/viscous_kernels.cpp).
     const Real rc = list.cutoff() < kernel.support() ? list.cutoff() : kernel.support();
     const viscous::SlotInputs in{ps.x.data(), ps.y.data(), ps.mass.data(), ps.mu.data(), invRho_.data(),
@@ -196,11 +210,22 @@ void ViscousOperator::apply(std::span<const Real> xs, std::span<Real> ys) {
     RBCSPH_CHECK_EQ(ys.size(), 2 * n_);
     const viscous::ApplyKernel kernel = kernels_->apply;
     const viscous::Rows rows{fluidStart_.data(), fluidCol_.data(), w_.data(), diag_.data()};
-    forRows(n_, [&](std::size_t b, std::size_t e) { kernel(rows, xs.data(), ys.data(), b, e); });
+    asTeam(n_ >= kViscousParallelMinParticles, [&] {
+        forRows(n_, [&](std::size_t b, std::size_t e) { kernel(rows, xs.data(), ys.data(), b, e); });
+        return 0;
+    });
 }
 
 void ViscousOperator::applyTwo(std::span<const Real> x1, std::span<Real> y1, std::span<const Real> x2,
                                std::span<Real> y2) {
+    asTeam(n_ >= kViscousParallelMinParticles, [&] {
+        applyTwoTeam(x1, y1, x2, y2);
+        return 0;
+    });
+}
+
+void ViscousOperator::applyTwoTeam(std::span<const Real> x1, std::span<Real> y1, std::span<const Real> x2,
+                                   std::span<Real> y2) {
     for (std::size_t s : {x1.size(), y1.size(), x2.size(), y2.size()}) RBCSPH_CHECK_EQ(s, 2 * n_);
     const viscous::ApplyTwoKernel kernel = kernels_->applyTwo;
     const viscous::Rows rows{fluidStart_.data(), fluidCol_.data(), w_.data(), diag_.data()};
@@ -221,59 +246,79 @@ std::size_t ViscousOperator::pairCount() const {
 solver::CgStats ImplicitViscosity::step(ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel,
                                         Real eta2, Real dt, const solver::CgSettings& settings, Real lagged,
                                         const Real* lagVx, const Real* lagVy) {
-    op_.assemble(ps, list, kernel, eta2, dt, lagVx, lagVy);
+    return asTeam(ps.size() >= kViscousParallelMinParticles,
+                  [&] { return stepTeam(ps, list, kernel, eta2, dt, settings, lagged, lagVx, lagVy); });
+}
+
+solver::CgStats ImplicitViscosity::stepTeam(ParticleSet& ps, const neighbor::StripList& list,
+                                            const CubicSpline2D& kernel, Real eta2, Real dt,
+                                            const solver::CgSettings& settings, Real lagged, const Real* lagVx,
+                                            const Real* lagVy) {
+    op_.assembleTeam(ps, list, kernel, eta2, dt, lagVx, lagVy);
     const std::size_t n = ps.size();
-    b_.resize(2 * n);
-    x_.resize(2 * n);
-    d_.resize(2 * n);
+    const std::size_t chunks = (n + kRowsPerItem - 1) / kRowsPerItem;
+#pragma omp single
+    {
+        for (auto* v : {&b_, &x_, &d_, &sv_, &sd_, &r0_}) v->resize(2 * n);
+        mvPartials_.resize(chunks);
+    }
     const std::vector<Real>& wr = op_.wallRhs();
     const Real back = lagged * dt;
-    // v* (the kicks' velocity less the lagged viscous half-kick) into x_, for S v*.
-    for (std::size_t i = 0; i < n; ++i) {
-        const bool wall = ps.phase[i] == kWallPhase;
-        const Real vx = wall ? 0.0 : ps.vx[i] - back * ps.avx[i], vy = wall ? 0.0 : ps.vy[i] - back * ps.avy[i];
-        if (!wall) {
-            ps.vx[i] = vx;
-            ps.vy[i] = vy;
+    // v* (the kicks' velocity less the lagged viscous half-kick) into x_, for S v*; the warm
+    // start d0 = dt a_v.
+    const std::int32_t* phase = ps.phase.data();
+    forRows(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const bool wall = phase[i] == kWallPhase;
+            const Real vx = wall ? 0.0 : ps.vx[i] - back * ps.avx[i], vy = wall ? 0.0 : ps.vy[i] - back * ps.avy[i];
+            if (!wall) {
+                ps.vx[i] = vx;
+                ps.vy[i] = vy;
+            }
+            x_[2 * i] = vx;
+            x_[2 * i + 1] = vy;
+            d_[2 * i] = wall ? 0.0 : dt * ps.avx[i];
+            d_[2 * i + 1] = wall ? 0.0 : dt * ps.avy[i];
         }
-        x_[2 * i] = vx;
-        x_[2 * i + 1] = vy;
-    }
+    });
     // The system for the viscous increment d = v^{n+1} - v*: S d = b - S v* (= the walls' terms
-    // minus dt M K v*), from the warm start d0 = dt a_v. Its tolerance is relative to that
-    // right-hand side, the size of the step's viscous change (not to m v*, which would let a
-    // slowly relaxing flow stall at an error of tolerance x its relaxation time in steps).
-    // S v* and the warm start's S d0 in one pass; the solve starts from r0 = b - S d0.
-    for (auto* v : {&sv_, &sd_, &r0_}) v->resize(2 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const bool wall = ps.phase[i] == kWallPhase;
-        d_[2 * i] = wall ? 0.0 : dt * ps.avx[i];
-        d_[2 * i + 1] = wall ? 0.0 : dt * ps.avy[i];
-    }
-    op_.applyTwo(x_, sv_, d_, sd_);
-    for (std::size_t i = 0; i < n; ++i) {
-        const bool wall = ps.phase[i] == kWallPhase;
-        b_[2 * i] = wall ? 0.0 : ps.mass[i] * x_[2 * i] + wr[2 * i] - sv_[2 * i];
-        b_[2 * i + 1] = wall ? 0.0 : ps.mass[i] * x_[2 * i + 1] + wr[2 * i + 1] - sv_[2 * i + 1];
-        r0_[2 * i] = b_[2 * i] - sd_[2 * i];
-        r0_[2 * i + 1] = b_[2 * i + 1] - sd_[2 * i + 1];
-    }
+    // minus dt M K v*), from the warm start d0. Its tolerance is relative to that right-hand
+    // side, the size of the step's viscous change (not to m v*, which would let a slowly
+    // relaxing flow stall at an error of tolerance x its relaxation time in steps). S v* and
+    // S d0 in one pass; the solve starts from r0 = b - S d0.
+    op_.applyTwoTeam(x_, sv_, d_, sd_);
     // The floor: a residual below kAbsoluteFloor ||M v*|| stops the solve even where the
     // increment's right-hand side is round-off (a steady flow); the error it lets through is at
     // most that times the flow's relaxation time in steps (~50-250 here), 1e-7 of the flow.
+    // ||M v*||^2 in fixed chunks (each summed in index order, the chunks in order).
+    Real* mvp = mvPartials_.data();
+    forRows(n, [&](std::size_t b, std::size_t e) {
+        Real mv2 = 0;
+        for (std::size_t i = b; i < e; ++i) {
+            const bool wall = phase[i] == kWallPhase;
+            b_[2 * i] = wall ? 0.0 : ps.mass[i] * x_[2 * i] + wr[2 * i] - sv_[2 * i];
+            b_[2 * i + 1] = wall ? 0.0 : ps.mass[i] * x_[2 * i + 1] + wr[2 * i + 1] - sv_[2 * i + 1];
+            r0_[2 * i] = b_[2 * i] - sd_[2 * i];
+            r0_[2 * i + 1] = b_[2 * i + 1] - sd_[2 * i + 1];
+            mv2 += ps.mass[i] * ps.mass[i] * (x_[2 * i] * x_[2 * i] + x_[2 * i + 1] * x_[2 * i + 1]);
+        }
+        mvp[b / kRowsPerItem] = mv2;
+    });
     Real mv2 = 0;
-    for (std::size_t i = 0; i < n; ++i) mv2 += ps.mass[i] * ps.mass[i] * (x_[2 * i] * x_[2 * i] + x_[2 * i + 1] * x_[2 * i + 1]);
+    for (std::size_t c = 0; c < chunks; ++c) mv2 += mvp[c];
     solver::CgSettings cg = settings;
     cg.absoluteResidual = kAbsoluteFloor * std::sqrt(mv2);
     const solver::CgStats st = solver::solveCg(op_, b_, d_, cg, work_, r0_);
     const Real invDt = 1.0 / dt;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (ps.phase[i] == kWallPhase) continue;
-        ps.avx[i] = d_[2 * i] * invDt;
-        ps.avy[i] = d_[2 * i + 1] * invDt;
-        ps.vx[i] += d_[2 * i];
-        ps.vy[i] += d_[2 * i + 1];
-    }
+    forRows(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            if (phase[i] == kWallPhase) continue;
+            ps.avx[i] = d_[2 * i] * invDt;
+            ps.avy[i] = d_[2 * i + 1] * invDt;
+            ps.vx[i] += d_[2 * i];
+            ps.vy[i] += d_[2 * i + 1];
+        }
+    });
     return st;
 }
 

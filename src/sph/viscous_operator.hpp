@@ -43,12 +43,11 @@
 
 namespace rbcsph::sph {
 
-/// The operator's loops (assemble, product) run on several threads only from this many
-/// particles on, 8 times FluidForces' kParallelMinParticles: a solve has a few products per
-/// step, each a parallel region of its own, and on the shared 2-core development machine two
-/// threads were slower than one below it (the shear case, 2,416 particles). The solver's own
-/// sums go parallel at the same size (solver::kParallelMinEntries = 2 x this). Results do not
-/// depend on it: every sum has the same order on any number of threads.
+/// Called from serial code (tests, benchmarks), the operator and the step open a parallel
+/// region of their own only from this many particles on: each call is then a fork and join.
+/// Inside Simulation::step they run in the step's region (core/team.hpp), on its threads from
+/// kParallelMinParticles on, with barriers only. Results do not depend on either: every sum
+/// has the same order on any number of threads.
 inline constexpr std::size_t kViscousParallelMinParticles = 8 * kParallelMinParticles;
 
 /// How a fluid-wall pair w_fw (v_f - v~_w), v~_w = 2 v_w - <v>_w, enters the system (the wall
@@ -72,12 +71,18 @@ public:
     /// (null: ps.vx, ps.vy) with the kernel sums of boundary/wall_adami2012.
     void assemble(const ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel, Real eta2,
                   Real dt, const Real* lagVx = nullptr, const Real* lagVy = nullptr);
+    /// The same, by every thread of the caller's team (core/team.hpp; ImplicitViscosity's).
+    void assembleTeam(const ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel, Real eta2,
+                      Real dt, const Real* lagVx, const Real* lagVy);
     void setWallCoupling(WallCoupling c) noexcept { wallCoupling_ = c; }
     /// 2 n: (x, y) of particle 0, of particle 1, ...
     std::size_t size() const override { return 2 * n_; }
     void apply(std::span<const Real> x, std::span<Real> y) override;
     /// y1 = S x1 and y2 = S x2 in one pass (each the same bits as apply's).
     void applyTwo(std::span<const Real> x1, std::span<Real> y1, std::span<const Real> x2, std::span<Real> y2);
+    void applyTwoTeam(std::span<const Real> x1, std::span<Real> y1, std::span<const Real> x2, std::span<Real> y2);
+    /// apply, called by every thread of a team, shares the rows out (the solver's products).
+    bool sharesWork() const override { return true; }
     void diagonal(std::span<Real> d) const override;
     /// The walls' part of b: sum_{j wall} w_ij v~_j for each particle (x, y of particle i at 2i, 2i + 1).
     const std::vector<Real>& wallRhs() const noexcept { return wallRhs_; }
@@ -125,13 +130,18 @@ public:
     solver::CgStats step(ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel, Real eta2,
                          Real dt, const solver::CgSettings& settings, Real lagged = 0, const Real* lagVx = nullptr,
                          const Real* lagVy = nullptr);
+    /// The same, by every thread of the caller's team (core/team.hpp: Simulation::step's
+    /// region); every thread gets the same statistics.
+    solver::CgStats stepTeam(ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel, Real eta2,
+                             Real dt, const solver::CgSettings& settings, Real lagged, const Real* lagVx,
+                             const Real* lagVy);
     const ViscousOperator& op() const noexcept { return op_; }
     ViscousOperator& op() noexcept { return op_; }
 
 private:
     ViscousOperator op_;
     solver::CgWorkspace work_;
-    std::vector<Real> b_, x_, d_, sv_, sd_, r0_;
+    std::vector<Real> b_, x_, d_, sv_, sd_, r0_, mvPartials_;
 };
 
 }  // namespace rbcsph::sph

@@ -310,11 +310,12 @@ TEST(ImplicitViscosity, SolveConservesMomentumAndItsWarmStartIsItsFixedPoint) {
 }
 
 TEST(ImplicitViscosity, StepIsBitIdenticalOnOneAndTwoThreads) {
-    // Above kViscousParallelMinParticles the assemble and the products run on the threads (the
-    // blocks of strips in two colours, each block's rows in index order) and the solver's sums
-    // too (solver::kParallelMinEntries): the velocities, accelerations, iteration count and
-    // residual of one step must be the same bits on 1 and 2 threads (issue 14: results
-    // independent of the thread count). 26 x 640 = 16,640 particles.
+    // Above kViscousParallelMinParticles the step opens a region of its own: the slot kernel,
+    // the rows and the products shared out between the threads (each row from its own entries)
+    // and the solver's sums too (fixed chunks): the velocities, accelerations, iteration count
+    // and residual of one step must be the same bits on 1 and 2 threads (issue 14: results
+    // independent of the thread count). 26 x 640 = 16,640 particles. (Inside the simulation's
+    // step the same code runs on the step's threads: tests/regression's determinism tests.)
     State s(640);
     ASSERT_GE(s.ps.size(), sph::kViscousParallelMinParticles);
     ASSERT_GE(2 * s.ps.size(), solver::kParallelMinEntries);
