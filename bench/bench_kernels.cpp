@@ -83,7 +83,7 @@ void BM_Step(benchmark::State& st) {
 }
 BENCHMARK(BM_Step)->Apply(sizes);
 
-/// The membrane spring-network force (coupling::MembraneForce) of cases/shear.toml's cell.
+/// The membrane spring-network force (coupling::MembraneForces) of cases/shear.toml's cell.
 void BM_MembraneForce(benchmark::State& st) {
     auto s = bench::shearCase();
     s->initialise();

@@ -163,7 +163,7 @@ public:
             d["wrong_side"] = m.wrongSide;
             d["cytoplasm_rotation"] = m.cytoplasmRotation;
             d["membrane_rotation"] = m.membraneRotation;
-            d["energies"] = energiesDict(membranes_[k]->energies());
+            d["energies"] = energiesDict(membranes_->energies(k));
             const auto& ring = trackers_[k].ring();
             py::array_t<Real> r({static_cast<py::ssize_t>(ring.size()), py::ssize_t{2}});
             auto w = r.mutable_unchecked<2>();
@@ -221,7 +221,7 @@ public:
 private:
     scenario::Scene scene_;
     std::string caseText_;
-    std::vector<coupling::MembraneForce*> membranes_;
+    coupling::MembraneForces* membranes_ = nullptr;  ///< owned by sim_; null without cells
     std::unique_ptr<sim::Simulation> sim_;
     std::vector<analysis::CellTracker> trackers_;
     std::map<std::string, std::unique_ptr<FrameDir>> frames_;

@@ -427,11 +427,11 @@ std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, Cell
     return parts;
 }
 
-std::vector<std::unique_ptr<coupling::MembraneForce>> makeMembraneForces(const std::vector<CellPart>& cells) {
-    std::vector<std::unique_ptr<coupling::MembraneForce>> terms;
-    for (const CellPart& c : cells)
-        terms.push_back(std::make_unique<coupling::MembraneForce>(c.params, c.firstId, c.membraneCount));
-    return terms;
+std::unique_ptr<coupling::MembraneForces> makeMembraneForces(const std::vector<CellPart>& cells) {
+    if (cells.empty()) return nullptr;
+    std::vector<coupling::MembraneForces::Ring> rings;
+    for (const CellPart& c : cells) rings.push_back({c.params, c.firstId, c.membraneCount});
+    return std::make_unique<coupling::MembraneForces>(std::move(rings));
 }
 
 std::unique_ptr<coupling::MembraneContact> makeContact(const std::vector<CellPart>& cells,
@@ -559,16 +559,16 @@ std::optional<std::pair<std::size_t, std::size_t>> firstCrossing(const std::vect
 }  // namespace
 
 CellObserver::CellObserver(const CellsSpec& spec, const ChannelCase& ch, const std::vector<CellPart>& cells,
-                           std::vector<coupling::MembraneForce*> forces, const fs::path& dir, const io::Checkpoint* resume)
+                           coupling::MembraneForces& forces, const fs::path& dir, const io::Checkpoint* resume)
     : spec_(spec),
       channel_(ch),
       cells_(cells),
-      forces_(std::move(forces)),
+      forces_(forces),
       cellCsv_(openRunCsv(dir / "cell.csv", kCellColumns, resume)),
       outline_(openRunCsv(dir / "membrane.csv", kOutlineColumns, resume)),
       vesselRows_(cells.size()),
       rows_(cells.size()) {
-    RBCSPH_CHECK_EQ(forces_.size(), cells_.size());
+    RBCSPH_CHECK_EQ(forces_.ringCount(), cells_.size());
     for (std::size_t k = 0; k < cells.size(); ++k)
         trackers_.emplace_back(cells[k].firstId, cells[k].membraneCount, 0.5 * ch.width, static_cast<std::int32_t>(k));
     if (ch.vessel) {
@@ -611,7 +611,7 @@ CellObserver::CellObserver(const CellsSpec& spec, const ChannelCase& ch, const s
     const auto& clamped = checkpointArray(*resume, "cell.clamped");
     for (std::size_t k = 0; k < n; ++k) {
         trackers_[k].setAxisDirection({axis.at(2 * k), axis.at(2 * k + 1)});
-        forces_[k]->setClampedAnglesTotal(static_cast<long long>(clamped.at(k)));
+        forces_.setClampedAnglesTotal(k, static_cast<long long>(clamped.at(k)));
     }
 }
 
@@ -628,7 +628,7 @@ void CellObserver::sample(const sim::Simulation& s) {
     for (std::size_t k = 0; k < cells_.size(); ++k) {
         auto& tracker = trackers_[k];
         const auto m = tracker.measure(ps, s.params().box, s.indexOfId());
-        auto row = cellRow(s.time(), k, m, forces_[k]->energies());
+        auto row = cellRow(s.time(), k, m, forces_.energies(k));
         row.push_back(np ? sum / static_cast<Real>(np) : 0.0);
         row.push_back(vmax);
         cellCsv_.row(row);
@@ -700,7 +700,7 @@ void CellObserver::save(io::Checkpoint& state) const {
         const Vec2 e = trackers_[k].axisDirection();
         axis.push_back(e.x);
         axis.push_back(e.y);
-        clamped.push_back(static_cast<Real>(forces_[k]->clampedAnglesTotal()));
+        clamped.push_back(static_cast<Real>(forces_.clampedAnglesTotal(k)));
         for (const auto& r : vesselRows_[k]) vflat.insert(vflat.end(), r.begin(), r.end());
     }
     state.extra["cell.rows"] = std::move(flat);
@@ -714,7 +714,6 @@ void CellObserver::save(io::Checkpoint& state) const {
 std::vector<CellObserver::Item> CellObserver::summaryOf(std::size_t c) const {
     const auto& rows = rows_[c];
     const CellPart& cell = cells_[c];
-    const coupling::MembraneForce& force = *forces_[c];
     const std::size_t half = rows.size() / 2;
     auto col = [&](CellCol k, std::size_t from) {
         std::vector<Real> v;
@@ -770,8 +769,8 @@ std::vector<CellObserver::Item> CellObserver::summaryOf(std::size_t c) const {
                          {"tagged_angle_advance_rad", phiUnwrapped, false},
                          {"cytoplasm_rotation_mean_rad_per_s", mean(col(kCyto, half)), false},
                          {"membrane_rotation_mean_rad_per_s", mean(col(kMem, half)), false},
-                         {"clamped_bend_angles", static_cast<Real>(force.clampedAnglesTotal()), true},
-                         {"final_energy_J_per_m", force.energies().total(), false}};
+                         {"clamped_bend_angles", static_cast<Real>(forces_.clampedAnglesTotal(c)), true},
+                         {"final_energy_J_per_m", forces_.energies(c).total(), false}};
     if (!vesselCsv_ || vesselRows_[c].empty()) return it;
     // The cell and the throat: the first image of the throat ahead of the cell's start (x is
     // unwrapped along a periodic vessel), when its front reaches it and its rear leaves it.

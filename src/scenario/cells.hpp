@@ -11,7 +11,7 @@
 
 #include "analysis/cell_metrics.hpp"
 #include "coupling/membrane_contact.hpp"
-#include "coupling/membrane_force.hpp"
+#include "coupling/membrane_forces.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/csv_writer.hpp"
@@ -139,8 +139,9 @@ std::vector<CellPart> placeCells(const CellsSpec& c, const ChannelCase& ch, Cell
 std::vector<CellSpec> populateCells(const CellsSpec& c, const ChannelCase& ch, const Box& box, Real fluidArea,
                                     Real& reached);
 
-/// The membrane force terms of the cells (one per cell), for a Simulation.
-std::vector<std::unique_ptr<coupling::MembraneForce>> makeMembraneForces(const std::vector<CellPart>& cells);
+/// The membrane forces of all the cells (one term, a ring per cell in cell order), for a
+/// Simulation; none without cells.
+std::unique_ptr<coupling::MembraneForces> makeMembraneForces(const std::vector<CellPart>& cells);
 /// The contact between the cells' membranes (none for fewer than two cells).
 std::unique_ptr<coupling::MembraneContact> makeContact(const std::vector<CellPart>& cells,
                                                        const sph::RepulsionMonaghan1994& law);
@@ -154,7 +155,7 @@ std::unique_ptr<coupling::MembraneContact> makeContact(const std::vector<CellPar
 class CellObserver final : public RunObserver {
 public:
     CellObserver(const CellsSpec& spec, const ChannelCase& ch, const std::vector<CellPart>& cells,
-                 std::vector<coupling::MembraneForce*> forces, const std::filesystem::path& dir,
+                 coupling::MembraneForces& forces, const std::filesystem::path& dir,
                  const io::Checkpoint* resume);
     void sample(const sim::Simulation& s) override;
     void frame(const sim::Simulation& s) override;
@@ -173,7 +174,7 @@ private:
     const CellsSpec& spec_;
     const ChannelCase& channel_;
     const std::vector<CellPart>& cells_;
-    std::vector<coupling::MembraneForce*> forces_;  ///< their clamp counts are restored on resume
+    coupling::MembraneForces& forces_;  ///< ring k is cell k; its clamp counts are restored on resume
     io::CsvWriter cellCsv_, outline_;
     /// In a vessel of [[wall]] bodies: cell_vessel.csv (each cell against x: its front and rear,
     /// the gap and axis there) and the throat (the narrowest section) they pass.

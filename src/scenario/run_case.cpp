@@ -48,7 +48,7 @@ int runCase(const RunOptions& opt) {
     runInfo.write(opt.out / "run.json");
     std::fputs(describeScene(scene).c_str(), stderr);
 
-    std::vector<coupling::MembraneForce*> membranes;
+    coupling::MembraneForces* membranes = nullptr;
     auto sim = makeSimulation(scene, ck ? ck->particles : std::move(scene.particles), &membranes);
     sim::Simulation& s = *sim;
     if (ck) restoreSimulation(s, *ck);

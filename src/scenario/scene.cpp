@@ -94,18 +94,17 @@ Scene buildScene(const CaseSpec& spec) {
 }
 
 std::unique_ptr<sim::Simulation> makeSimulation(const Scene& scene, ParticleSet particles,
-                                                std::vector<coupling::MembraneForce*>* membranes) {
+                                                coupling::MembraneForces** membranes) {
     auto sim = std::make_unique<sim::Simulation>(scene.params, std::move(particles));
-    for (auto& term : makeMembraneForces(scene.cells)) {
-        if (membranes) membranes->push_back(term.get());
-        sim->addForceTerm(std::move(term));
-    }
+    auto forces = makeMembraneForces(scene.cells);
+    if (membranes) *membranes = forces.get();
+    if (forces) sim->addForceTerm(std::move(forces));
     if (auto contact = makeContact(scene.cells, scene.contact)) sim->addForceTerm(std::move(contact));
     return sim;
 }
 
 std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
-                                                        const std::vector<coupling::MembraneForce*>& membranes,
+                                                        coupling::MembraneForces* membranes,
                                                         const std::filesystem::path& dir, const io::Checkpoint* resume) {
     std::vector<std::unique_ptr<RunObserver>> obs;
     const ChannelCase& ch = scene.spec.channel;
@@ -134,8 +133,8 @@ std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
             return obs;
         }
     }
-    RBCSPH_CHECK_EQ(membranes.size(), scene.cells.size());
-    obs.push_back(std::make_unique<CellObserver>(*scene.spec.cells, ch, scene.cells, membranes, dir, resume));
+    RBCSPH_CHECK(membranes != nullptr);
+    obs.push_back(std::make_unique<CellObserver>(*scene.spec.cells, ch, scene.cells, *membranes, dir, resume));
     // A suspension in a periodic flat channel under a body force: its rheology.
     if (ch.periodic && ch.bodyForce != 0 && scene.cells.size() > 1) {
         const std::optional<FlatChannel> f = scene.walls ? flatChannel(*scene.walls, ch.spacing) : plateChannel(ch);

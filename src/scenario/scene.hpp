@@ -52,18 +52,19 @@ struct Scene {
 Scene buildScene(const CaseSpec& spec);
 
 /// The simulation of a scene: `particles` (the scene's, or a checkpoint's) with its parameters
-/// and its force terms (one membrane per cell). Not initialised. `membranes`, if given, gets
-/// the membrane terms (owned by the simulation), in cell order.
+/// and its force terms (the membrane forces of all the cells, one term with a ring per cell in
+/// cell order; the contact between cells). Not initialised. `membranes`, if given, gets the
+/// membrane term (owned by the simulation; null without cells).
 std::unique_ptr<sim::Simulation> makeSimulation(const Scene& scene, ParticleSet particles,
-                                                std::vector<coupling::MembraneForce*>* membranes = nullptr);
+                                                coupling::MembraneForces** membranes = nullptr);
 
 /// The outputs of the scene's parts for a run in `dir`: the walls' (wall_outputs.hpp: walls.csv
 /// and their guard; for fluid alone, the Taylor-Couette profiles between concentric circles and
 /// the flux through the sections of a periodic vessel driven by a body force), the channel's
 /// profiles (fluid alone between walls that form a flat channel), or each cell's metrics.
-/// `membranes` as from makeSimulation.
+/// `membranes` as from makeSimulation (not null for a case with cells).
 std::vector<std::unique_ptr<RunObserver>> makeObservers(const Scene& scene,
-                                                        const std::vector<coupling::MembraneForce*>& membranes,
+                                                        coupling::MembraneForces* membranes,
                                                         const std::filesystem::path& dir, const io::Checkpoint* resume);
 
 /// The build's summary for the log (stderr): particle counts, sound speed, dt and its limits.

@@ -16,7 +16,7 @@
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "coupling/membrane_contact.hpp"
-#include "coupling/membrane_force.hpp"
+#include "coupling/membrane_forces.hpp"
 #include "membrane/membrane_params.hpp"
 
 using namespace rbcsph;
@@ -71,8 +71,8 @@ Outcome collide(Real strength, int steps) {
     TwoRings s(2 * kRadius + 2 * kDx, 0.1);  // gap 0.4 um, closing at 0.2 m/s
     const auto params = membrane::makeParams(membrane::Stiffness::section21(), kRing, kRadius, 1.0);
     std::vector<std::unique_ptr<ForceTerm>> terms;
-    terms.push_back(std::make_unique<coupling::MembraneForce>(params, 0, kRing));
-    terms.push_back(std::make_unique<coupling::MembraneForce>(params, kRing, kRing));
+    terms.push_back(std::make_unique<coupling::MembraneForces>(
+        std::vector<coupling::MembraneForces::Ring>{{params, 0, kRing}, {params, kRing, kRing}}));
     auto contact = std::make_unique<coupling::MembraneContact>(contactOf(strength));
     auto* c = contact.get();
     terms.push_back(std::move(contact));

@@ -1,0 +1,73 @@
+#include "coupling/membrane_forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace rbcsph::coupling {
+
+Real membraneStiffnessMax(const membrane::MembraneParams& p, std::size_t n) noexcept {
+    return 4 * (p.kl + p.kb) / (p.l0 * p.l0) + p.ks * static_cast<Real>(n) * p.l0 * p.l0 / (p.se * p.se);
+}
+
+MembraneForces::MembraneForces(std::vector<Ring> rings)
+    : rings_(std::move(rings)), start_{0}, energies_(rings_.size()), clamped_(rings_.size(), 0) {
+    for (const Ring& r : rings_) {
+        RBCSPH_CHECK_GE(r.n, std::size_t{3});
+        RBCSPH_CHECK_GE(r.firstId, std::int64_t{0});
+        start_.push_back(start_.back() + r.n);
+    }
+    index_.resize(start_.back());
+    pos_.resize(start_.back());
+    force_.resize(start_.back());
+}
+
+void MembraneForces::addForces(const ForceContext& ctx) {
+    auto& ps = ctx.particles;
+    const Box& box = ctx.box;
+    // Gather: every ring's particles, ring after ring, each unwrapped across the periodic x
+    // boundary from its first particle (as gatherRing does).
+    for (std::size_t k = 0; k < rings_.size(); ++k) {
+        const std::size_t s0 = start_[k], id0 = static_cast<std::size_t>(rings_[k].firstId);
+        for (std::size_t j = 0; j < rings_[k].n; ++j) {
+            const std::uint32_t i = ctx.indexOfId[id0 + j];
+            const std::size_t s = s0 + j;
+            index_[s] = i;
+            const Vec2 r = ps.pos(i);
+            pos_[s] = j == 0 ? r : pos_[s - 1] + box.minimumImage(r - pos_[s - 1]);
+        }
+    }
+    // Each ring's forces on its slice.
+    std::fill(force_.begin(), force_.end(), Vec2{});
+    const std::span<const Vec2> pos(pos_);
+    const std::span<Vec2> force(force_);
+    for (std::size_t k = 0; k < rings_.size(); ++k) {
+        const std::size_t s0 = start_[k], n = rings_[k].n;
+        energies_[k] = membrane::addForces(pos.subspan(s0, n), rings_[k].params, force.subspan(s0, n));
+        clamped_[k] += energies_[k].clampedAngles;
+    }
+    // Scatter: F_i / m_i added to each particle's acceleration (one ring's force each).
+    for (std::size_t s = 0; s < index_.size(); ++s) {
+        const std::uint32_t i = index_[s];
+        ps.ax[i] += force_[s].x / ps.mass[i];
+        ps.ay[i] += force_[s].y / ps.mass[i];
+    }
+}
+
+Real MembraneForces::stableTimeStep(const ParticleSet& ps, std::size_t k) const {
+    Real mmin = std::numeric_limits<Real>::infinity();
+    for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.phaseOf(i) == Phase::Membrane) mmin = std::min(mmin, ps.mass[i]);
+    const Real omega = std::sqrt(membraneStiffnessMax(rings_.at(k).params, rings_.at(k).n) / mmin);
+    return 0.5 / omega;
+}
+
+Real MembraneForces::stableTimeStep(const ParticleSet& ps) const {
+    Real dt = std::numeric_limits<Real>::infinity();
+    for (std::size_t k = 0; k < rings_.size(); ++k) dt = std::min(dt, stableTimeStep(ps, k));
+    return dt;
+}
+
+}  // namespace rbcsph::coupling
