@@ -41,27 +41,28 @@ void MembraneContact::addForces(const ForceContext& ctx) {
     auto binX = [&](Real x) { return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x - box.xlo) / wx)), 0, nx - 1); };
     auto binY = [&](Real y) { return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((y - box.ylo) / wy)), 0, ny - 1); };
     const auto nbins = static_cast<std::size_t>(nx * ny);
-    binStart_.assign(nbins + 1, 0);
-    std::vector<std::uint32_t> binOf(m);
+    // Counting sort (stable: id order inside each bin). The counts go two slots up, so that
+    // after the prefix sum and the fill binStart_[bin] and binStart_[bin + 1] bound each bin.
+    binStart_.assign(nbins + 2, 0);
+    bin_.resize(m);
     for (std::size_t a = 0; a < m; ++a) {
-        binOf[a] = static_cast<std::uint32_t>(binY(pos_[a].y) * nx + binX(pos_[a].x));
-        ++binStart_[binOf[a] + 1];
+        bin_[a] = {static_cast<std::int32_t>(binX(pos_[a].x)), static_cast<std::int32_t>(binY(pos_[a].y))};
+        ++binStart_[static_cast<std::size_t>(bin_[a].y * nx + bin_[a].x) + 2];
     }
-    for (std::size_t b = 0; b < nbins; ++b) binStart_[b + 1] += binStart_[b];
+    for (std::size_t b = 2; b < nbins + 2; ++b) binStart_[b] += binStart_[b - 1];
     binned_.resize(m);
-    {
-        std::vector<std::uint32_t> fill(binStart_.begin(), binStart_.end() - 1);
-        for (std::size_t a = 0; a < m; ++a) binned_[fill[binOf[a]]++] = static_cast<std::uint32_t>(a);
-    }
+    for (std::size_t a = 0; a < m; ++a)
+        binned_[binStart_[static_cast<std::size_t>(bin_[a].y * nx + bin_[a].x) + 1]++] = static_cast<std::uint32_t>(a);
     const Real r02 = r0 * r0;
     contacts_ = 0;
     for (std::size_t a = 0; a < m; ++a) {
-        const std::int64_t bx = static_cast<std::int64_t>(binOf[a]) % nx, by = static_cast<std::int64_t>(binOf[a]) / nx;
-        // The neighbouring bins, each once (fewer than three bins along x repeat).
+        const std::int64_t bx = bin_[a].x, by = bin_[a].y;
+        // The neighbouring bins, each once (fewer than three bins along x repeat); bx + d is
+        // in [-1, nx], so one wrap brings it into the box when x is periodic.
         std::int64_t xs[3], nxs = 0;
         for (std::int64_t d = -1; d <= 1; ++d) {
             std::int64_t x = bx + d;
-            if (box.periodic) x = (x % nx + nx) % nx;
+            if (box.periodic) x = x < 0 ? x + nx : (x >= nx ? x - nx : x);
             else if (x < 0 || x >= nx) continue;
             if (std::find(xs, xs + nxs, x) == xs + nxs) xs[nxs++] = x;
         }

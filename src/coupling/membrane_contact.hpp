@@ -45,6 +45,10 @@ private:
     // Scratch, per evaluation.
     std::vector<Vec2> pos_, acc_;
     std::vector<Real> mass_;
+    struct Bin {
+        std::int32_t x, y;
+    };
+    std::vector<Bin> bin_;  ///< per membrane slot: its bin along x and y
     std::vector<std::uint32_t> binStart_, binned_;
     std::size_t contacts_ = 0;
 };

@@ -8,6 +8,18 @@
 
 namespace rbcsph::coupling {
 
+namespace {
+
+/// box.minimumImage(d), bit for bit, without its division and rounding call where |d.x| <
+/// lx/4 (consecutive ring particles away from the periodic seam): there nearbyint(d.x/lx) is
+/// +-0 and the image d.x - lx (+-0) is d.x + 0 (which also turns -0 into +0, as it does).
+inline Vec2 ringStepImage(const Box& box, Real quarterLx, Vec2 d) noexcept {
+    if (box.periodic && std::fabs(d.x) < quarterLx) return {d.x + 0.0, d.y};
+    return box.minimumImage(d);
+}
+
+}  // namespace
+
 Real membraneStiffnessMax(const membrane::MembraneParams& p, std::size_t n) noexcept {
     return 4 * (p.kl + p.kb) / (p.l0 * p.l0) + p.ks * static_cast<Real>(n) * p.l0 * p.l0 / (p.se * p.se);
 }
@@ -28,7 +40,8 @@ void MembraneForces::addForces(const ForceContext& ctx) {
     auto& ps = ctx.particles;
     const Box& box = ctx.box;
     // Gather: every ring's particles, ring after ring, each unwrapped across the periodic x
-    // boundary from its first particle (as gatherRing does).
+    // boundary from its first particle (gatherRing's positions, bit for bit).
+    const Real quarterLx = 0.25 * box.lx();
     for (std::size_t k = 0; k < rings_.size(); ++k) {
         const std::size_t s0 = start_[k], id0 = static_cast<std::size_t>(rings_[k].firstId);
         for (std::size_t j = 0; j < rings_[k].n; ++j) {
@@ -36,7 +49,7 @@ void MembraneForces::addForces(const ForceContext& ctx) {
             const std::size_t s = s0 + j;
             index_[s] = i;
             const Vec2 r = ps.pos(i);
-            pos_[s] = j == 0 ? r : pos_[s - 1] + box.minimumImage(r - pos_[s - 1]);
+            pos_[s] = j == 0 ? r : pos_[s - 1] + ringStepImage(box, quarterLx, r - pos_[s - 1]);
         }
     }
     // Each ring's forces on its slice.
