@@ -69,17 +69,30 @@ void MembraneForces::addForces(const ForceContext& ctx) {
     }
 }
 
-Real MembraneForces::stableTimeStep(const ParticleSet& ps, std::size_t k) const {
+namespace {
+
+/// The lightest membrane particle's mass (kg/m); infinity if there is none.
+Real lightestMembrane(const ParticleSet& ps) noexcept {
     Real mmin = std::numeric_limits<Real>::infinity();
     for (std::size_t i = 0; i < ps.size(); ++i)
         if (ps.phaseOf(i) == Phase::Membrane) mmin = std::min(mmin, ps.mass[i]);
-    const Real omega = std::sqrt(membraneStiffnessMax(rings_.at(k).params, rings_.at(k).n) / mmin);
-    return 0.5 / omega;
+    return mmin;
+}
+
+Real ringTimeStep(const MembraneForces::Ring& r, Real mmin) noexcept {
+    return 0.5 / std::sqrt(membraneStiffnessMax(r.params, r.n) / mmin);
+}
+
+}  // namespace
+
+Real MembraneForces::stableTimeStep(const ParticleSet& ps, std::size_t k) const {
+    return ringTimeStep(rings_.at(k), lightestMembrane(ps));
 }
 
 Real MembraneForces::stableTimeStep(const ParticleSet& ps) const {
+    const Real mmin = lightestMembrane(ps);
     Real dt = std::numeric_limits<Real>::infinity();
-    for (std::size_t k = 0; k < rings_.size(); ++k) dt = std::min(dt, stableTimeStep(ps, k));
+    for (const Ring& r : rings_) dt = std::min(dt, ringTimeStep(r, mmin));
     return dt;
 }
 
