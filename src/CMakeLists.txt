@@ -18,6 +18,10 @@ endif()
 rbcsph_module(io DEPS rbcsph_core rbcsph_simd tomlplusplus::tomlplusplus)
 rbcsph_module(neighbor DEPS rbcsph_core rbcsph_simd)
 rbcsph_module(solver DEPS rbcsph_core)
+# The solver's sums are specified to the bit (solver/reduction.hpp: the fixed order the tests
+# check): no fused multiply-adds chosen by the compiler, which a build for a target with FMA
+# (-march=x86-64-v3) would otherwise place differently in two loops of the same formula.
+target_compile_options(rbcsph_solver PRIVATE -ffp-contract=off)
 rbcsph_module(sph DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_solver)
 rbcsph_module(membrane DEPS rbcsph_core NLopt::nlopt)
 rbcsph_module(boundary DEPS rbcsph_core rbcsph_simd rbcsph_neighbor rbcsph_sph)

@@ -29,7 +29,10 @@ public:
         for (std::size_t k = 0; k < n; ++k) d_[k] = 1.0 - (k > 0 ? e_[k - 1] : -c) - (k + 1 < n ? e_[k] : -c);
     }
     std::size_t size() const override { return d_.size(); }
-    void apply(std::span<const Real> x, std::span<Real> y) override {
+    // Out of line: the solver's calls and the tests' own reach the same machine code (an
+    // inlined copy may place fused multiply-adds differently in a build for FMA targets, and
+    // the tests compare results bit for bit).
+    [[gnu::noinline]] void apply(std::span<const Real> x, std::span<Real> y) override {
         ++products;
         const std::size_t n = d_.size();
         for (std::size_t k = 0; k < n; ++k)
@@ -178,11 +181,15 @@ TEST(FixedOrderSums, DotAndTheSolveDoNotDependOnTheThreadCount) {
     const auto a = randomVector(n, 3), b = randomVector(n, 4);
     // The order of solver/reduction.hpp, written out: per chunk four partial sums of the
     // entries 0, 1, 2, 3 mod 4 from the chunk's start, (s0 + s1) + (s2 + s3), chunks in order.
+    // The products first, rounded (the solver is built without fused multiply-adds,
+    // src/CMakeLists.txt; this file may not be).
+    std::vector<Real> products(n);
+    for (std::size_t k = 0; k < n; ++k) products[k] = a[k] * b[k];
     Real serial = 0;
     for (std::size_t c = 0; c * solver::kReductionChunk < n; ++c) {
         Real s[4] = {0, 0, 0, 0};
         const std::size_t k0 = c * solver::kReductionChunk;
-        for (std::size_t k = k0; k < std::min(n, (c + 1) * solver::kReductionChunk); ++k) s[(k - k0) % 4] += a[k] * b[k];
+        for (std::size_t k = k0; k < std::min(n, (c + 1) * solver::kReductionChunk); ++k) s[(k - k0) % 4] += products[k];
         serial += (s[0] + s[1]) + (s[2] + s[3]);
     }
     const int before = omp_get_max_threads();
