@@ -6,7 +6,8 @@
 # Ks fixed). The shear channel is 8 um wide here (cases/shear.toml: 7 um, not a multiple of
 # 0.4 um), the plates at +-2.286 mm/s for the same shear rate of 571 1/s.
 #   [END=4e-3] bash scripts/study_convergence.sh BUILD_DIR OUT_DIR [shear|poiseuille|all] [0.4 0.2 0.1]
-# Each run writes summary.json with the headline metrics (no plotting script yet).
+# Each run writes summary.json with the headline metrics; scripts/plot_convergence.py OUT_DIR
+# FIGURE.png prints the table and draws the figure of docs/validation.md 5.5.
 # Each run is END seconds of simulated time (default 4 ms: the shapes are not settled yet, but the
 # comparison is at the same time for every spacing); one thread each, under nice. The 0.1 um runs
 # take the longest (hours on the shared 2-core development machine).

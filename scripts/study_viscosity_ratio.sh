@@ -8,7 +8,8 @@
 #     lambda, the cell tumbles.
 #   bash scripts/study_viscosity_ratio.sh BUILD_DIR OUT_DIR [narrow|wide|all]
 # Each run writes summary.json (tank_treading_rate_rad_per_s, inclination_mean_rad, ...) and cell.csv;
-# compare with scripts/keller_skalak_2d.py for the measured axes. (No plotting script yet.)
+# compare with scripts/keller_skalak_2d.py for the measured axes; scripts/plot_viscosity_ratio.py
+# FIGURE.png OUT_DIR/wide_l* draws the axis angle against time (docs/validation.md 5.6).
 # One run after another, one thread each, under nice.
 set -euo pipefail
 BUILD="${1:?build directory}"
