@@ -20,15 +20,8 @@ void teamPass2(std::size_t n, Real* part, Real& s0, Real& s1, F&& f) {
     for (std::size_t c = 0; c < chunks; ++c) {
         const std::size_t k0 = c * kReductionChunk;
         const std::size_t k1 = k0 + kReductionChunk < n ? k0 + kReductionChunk : n;
-        Real a[4] = {0, 0, 0, 0}, b[4] = {0, 0, 0, 0};
-        std::size_t k = k0;
-        for (; k + 4 <= k1; k += 4) {
-            f(k, a[0], b[0]);
-            f(k + 1, a[1], b[1]);
-            f(k + 2, a[2], b[2]);
-            f(k + 3, a[3], b[3]);
-        }
-        for (std::size_t u = 0; k < k1; ++k, ++u) f(k, a[u], b[u]);
+        Real a[4], b[4];
+        chunkPartials2(k0, k1, a, b, f);
         part[2 * c] = combine(a);
         part[2 * c + 1] = combine(b);
     }

@@ -21,19 +21,26 @@ inline constexpr std::size_t kReductionChunk = 1024;
 /// every thread of a region, the solver shares its loops out whatever the size (core/team.hpp).
 inline constexpr std::size_t kParallelMinEntries = 1 << 15;
 
-/// Entries [k0, k1) of one chunk summed in the order above: g(k, s) adds entry k's share to
-/// the partial sum s (a reference to one of four).
+/// Entries [k0, k1) of one chunk summed in the order above, two sums at once: g(k, a, b) adds
+/// entry k's shares to the partial sums a and b (references to one of four each).
 template <class G>
-void chunkPartials(std::size_t k0, std::size_t k1, Real (&s)[4], G&& g) {
-    s[0] = s[1] = s[2] = s[3] = 0;
+void chunkPartials2(std::size_t k0, std::size_t k1, Real (&a)[4], Real (&b)[4], G&& g) {
+    a[0] = a[1] = a[2] = a[3] = 0;
+    b[0] = b[1] = b[2] = b[3] = 0;
     std::size_t k = k0;
     for (; k + 4 <= k1; k += 4) {
-        g(k, s[0]);
-        g(k + 1, s[1]);
-        g(k + 2, s[2]);
-        g(k + 3, s[3]);
+        g(k, a[0], b[0]);
+        g(k + 1, a[1], b[1]);
+        g(k + 2, a[2], b[2]);
+        g(k + 3, a[3], b[3]);
     }
-    for (std::size_t u = 0; k < k1; ++k, ++u) g(k, s[u]);
+    for (std::size_t u = 0; k < k1; ++k, ++u) g(k, a[u], b[u]);
+}
+/// The same for one sum: g(k, s).
+template <class G>
+void chunkPartials(std::size_t k0, std::size_t k1, Real (&s)[4], G&& g) {
+    Real unused[4];
+    chunkPartials2(k0, k1, s, unused, [&g](std::size_t k, Real& a, Real&) { g(k, a); });
 }
 inline Real combine(const Real (&s)[4]) { return (s[0] + s[1]) + (s[2] + s[3]); }
 
