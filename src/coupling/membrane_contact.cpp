@@ -20,8 +20,8 @@ MembraneContact::MembraneContact(std::vector<Ring> rings, sph::RepulsionMonaghan
 
 Real MembraneContact::stableTimeStep(const ParticleSet&) const { return std::numeric_limits<Real>::infinity(); }
 
-void MembraneContact::addForces(const ForceContext& ctx) {
-    auto& ps = ctx.particles;
+void MembraneContact::accelerations(const ForceContext& ctx, std::vector<AddedAcceleration>& out) {
+    const auto& ps = ctx.particles;
     const Box& box = ctx.box;
     const std::size_t m = idOf_.size();
     pos_.resize(m);
@@ -86,8 +86,7 @@ void MembraneContact::addForces(const ForceContext& ctx) {
     }
     for (std::size_t a = 0; a < m; ++a) {
         const std::uint32_t i = ctx.indexOfId[static_cast<std::size_t>(idOf_[a])];
-        ps.ax[i] += acc_[a].x;
-        ps.ay[i] += acc_[a].y;
+        out.push_back({i, acc_[a].x, acc_[a].y});
     }
 }
 

@@ -28,7 +28,7 @@ public:
     MembraneContact(std::vector<Ring> rings, sph::RepulsionMonaghan1994 law);
 
     std::string_view name() const override { return "contact"; }
-    void addForces(const ForceContext& ctx) override;
+    void accelerations(const ForceContext& ctx, std::vector<AddedAcceleration>& out) override;
     /// The repulsion sets no limit of its own (the fluid-membrane repulsion of the same
     /// strength is covered by the fluid's limits).
     Real stableTimeStep(const ParticleSet& ps) const override;

@@ -36,8 +36,8 @@ MembraneForces::MembraneForces(std::vector<Ring> rings)
     force_.resize(start_.back());
 }
 
-void MembraneForces::addForces(const ForceContext& ctx) {
-    auto& ps = ctx.particles;
+void MembraneForces::accelerations(const ForceContext& ctx, std::vector<AddedAcceleration>& out) {
+    const auto& ps = ctx.particles;
     const Box& box = ctx.box;
     // Gather: every ring's particles, ring after ring, each unwrapped across the periodic x
     // boundary from its first particle (gatherRing's positions, bit for bit).
@@ -61,11 +61,10 @@ void MembraneForces::addForces(const ForceContext& ctx) {
         energies_[k] = membrane::addForces(pos.subspan(s0, n), rings_[k].params, force.subspan(s0, n));
         clamped_[k] += energies_[k].clampedAngles;
     }
-    // Scatter: F_i / m_i added to each particle's acceleration (one ring's force each).
+    // F_i / m_i for each particle's acceleration (one ring's force each).
     for (std::size_t s = 0; s < index_.size(); ++s) {
         const std::uint32_t i = index_[s];
-        ps.ax[i] += force_[s].x / ps.mass[i];
-        ps.ay[i] += force_[s].y / ps.mass[i];
+        out.push_back({i, force_[s].x / ps.mass[i], force_[s].y / ps.mass[i]});
     }
 }
 

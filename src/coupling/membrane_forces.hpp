@@ -38,7 +38,7 @@ public:
     std::string_view name() const override { return "membrane"; }
     /// Each ring's arithmetic is that of membrane::addForces on its ring alone, so the result
     /// does not depend on the other rings (nor on their order).
-    void addForces(const ForceContext& ctx) override;
+    void accelerations(const ForceContext& ctx, std::vector<AddedAcceleration>& out) override;
     /// Leapfrog on the stiffest membrane mode: dt <= 0.5 / omega_max, omega_max^2 =
     /// membraneStiffnessMax / m (a quarter of the 2/omega stability bound), m the lightest
     /// membrane particle; the smallest over the rings (s).

@@ -120,15 +120,6 @@ void Simulation::step() {
     const std::function<void(std::size_t, std::size_t)> walls = [this](std::size_t b, std::size_t e) {
         walls_.updateRange(ps_, list_, fluid_, params_.bodyForce, b, e);
     };
-    PhaseClock clock(timers_);
-    Real moved2 = 0, bad = 0;
-    // The implicit viscous solve and particle shifting run inside the region after the second
-    // kick when its screen passed (the solve first, the shift only after a converged solve);
-    // otherwise after the guards, each in a region of its own (the guards then stop the run).
-    const bool shiftDue = shifting_ && shifting_->due(nextStep);
-    const bool tailInRegion = implicitViscosity || shiftDue;
-    bool shifted = false, solved = false;
-    sph::ShiftResult shift;
     // A throw inside the region (a guard before a rebuild, a force term) must not leave it:
     // kept, the rest of the step skipped by every thread, and rethrown after the region.
     std::exception_ptr failed;
@@ -139,12 +130,40 @@ void Simulation::step() {
             failed = std::current_exception();
         }
     };
+    // The force terms (the membranes, contact) on one thread beside the pair sums: they read
+    // positions, not rates; their accelerations, sorted by chunk, are added in the second
+    // kick's pass (the same additions in the same order as after the pair sums).
+    sph::FluidForces::SideTask termsTask;
+    double termsSeconds = 0;
+    const Real timeAfter = time_ + dt;  // time_ at the step's end (the main thread sets it in the region)
+    if (!terms_.empty()) {
+        termsTask.seconds = termsCost_;
+        termsTask.run = [&] {
+            guarded([&] {
+                const auto t0 = std::chrono::steady_clock::now();
+                const ForceContext ctx{ps_, params_.box, indexOfId_, timeAfter};
+                added_.clear();
+                for (auto& term : terms_) term->accelerations(ctx, added_);
+                sortAddedByChunk(chunks);
+                termsSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            });
+        };
+    }
+    PhaseClock clock(timers_);
+    Real moved2 = 0, bad = 0;
+    // The implicit viscous solve and particle shifting run inside the region after the second
+    // kick when its screen passed (the solve first, the shift only after a converged solve);
+    // otherwise after the guards, each in a region of its own (the guards then stop the run).
+    const bool shiftDue = shifting_ && shifting_->due(nextStep);
+    const bool tailInRegion = implicitViscosity || shiftDue;
+    bool shifted = false, solved = false;
+    sph::ShiftResult shift;
     // The whole step in one parallel region, its phases separated by barriers (the main
     // thread's laps time them): kick + drift (+ EOS and per-particle quantities); the list
     // rebuild when due (one thread); the pair loop in two colours of blocks, the walls of each
-    // pair of blocks updated in the first; the force terms (one thread); the second kick with
-    // its screen. Five synchronisations a step (six with force terms), the region's start and
-    // end included: each costs ~2 us on the development machine. The implicit viscous solve
+    // pair of blocks updated in the first, the force terms beside it on one thread; the second
+    // kick with its screen (and the terms' accelerations). Four synchronisations a step, the
+    // region's start and end included: each costs ~1.4-3 us on the development machine. The implicit viscous solve
     // and the shift follow in the same region (their loops shared out, core/team.hpp).
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
@@ -181,24 +200,18 @@ void Simulation::step() {
             simd::forChunks(n, [&](std::size_t b, std::size_t e) { fluid_.prepareRange(ps_, params_.bodyForce, true, b, e); });
         clock.lap(tPressure_);
         if (!failed) {
-            fluid_.addPairSums(ps_, list_, walls);
+            fluid_.addPairSums(ps_, list_, walls, terms_.empty() ? nullptr : &termsTask);
             clock.lap(tFluid_);
-            if (!terms_.empty()) {
-#pragma omp single
-                guarded([&] {
-                    const ForceContext ctx{ps_, params_.box, indexOfId_, time_};
-                    for (auto& term : terms_) term->addForces(ctx);
-                });
-                clock.lap(tTerms_);
-            }
         }
         // The second kick screens the state it leaves in the same pass; only when something
         // fails the screen do the guards' exact checks run (and name the particle).
         if (!failed) {
 #pragma omp for schedule(static) reduction(+ : bad) nowait
-            for (std::size_t c = 0; c < chunks; ++c)
+            for (std::size_t c = 0; c < chunks; ++c) {
+                if (!terms_.empty()) addTermsAccelerations(c);
                 bad += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
                                                      std::min(n, (c + 1) * simd::kChunk), target);
+            }
         }
         if (tailInRegion && !failed) {
 #pragma omp barrier
@@ -227,6 +240,12 @@ void Simulation::step() {
         }
     }
     clock.lap(tailInRegion ? tRegularisation_ : tIntegrate_);
+    if (!terms_.empty()) {
+        // The terms' time is their own phase, taken out of the pair sums' that it ran beside.
+        timers_.add(tTerms_, termsSeconds);
+        timers_.add(tFluid_, -termsSeconds);
+        termsCost_ = termsCost_ > 0 ? 0.5 * (termsCost_ + termsSeconds) : termsSeconds;
+    }
     if (failed) std::rethrow_exception(failed);
     cachesCurrent_ = true;
     {
@@ -260,6 +279,25 @@ void Simulation::step() {
     if (shifted) {
         shiftsCapped_ += static_cast<long long>(shift.capped);
         densityOffsetTotal_ += shift.densityOffset;
+    }
+}
+
+void Simulation::sortAddedByChunk(std::size_t chunks) {
+    // A counting sort by chunk that keeps the terms' order inside each chunk; the counts go two
+    // slots up, so that after the prefix sum and the fill addedStart_[c], addedStart_[c + 1]
+    // bound chunk c's.
+    addedStart_.assign(chunks + 2, 0);
+    for (const AddedAcceleration& a : added_) ++addedStart_[a.index / simd::kChunk + 2];
+    for (std::size_t c = 2; c < chunks + 2; ++c) addedStart_[c] += addedStart_[c - 1];
+    addedSorted_.resize(added_.size());
+    for (const AddedAcceleration& a : added_) addedSorted_[addedStart_[a.index / simd::kChunk + 1]++] = a;
+}
+
+void Simulation::addTermsAccelerations(std::size_t chunk) {
+    for (std::size_t k = addedStart_[chunk]; k < addedStart_[chunk + 1]; ++k) {
+        const AddedAcceleration& a = addedSorted_[k];
+        ps_.ax[a.index] += a.ax;
+        ps_.ay[a.index] += a.ay;
     }
 }
 

@@ -142,6 +142,11 @@ private:
     /// a += a_v of the last solve (avx, avy) and v^n kept (vStartX_, vStartY_) for particles
     /// [begin, end), before the first kick (vStartX_, vStartY_ sized first).
     void addLaggedViscousAcceleration(std::size_t begin, std::size_t end);
+    /// The force terms' accelerations of a step (added_) sorted by chunk of kChunk particles
+    /// into addedSorted_, [addedStart_[c], addedStart_[c + 1]) chunk c's, in the terms' order.
+    void sortAddedByChunk(std::size_t chunks);
+    /// Chunk c's added to ax, ay.
+    void addTermsAccelerations(std::size_t chunk);
 
     SimulationParams params_;
     ParticleSet ps_;
@@ -157,6 +162,9 @@ private:
     std::optional<sph::ShiftingSun2017> shifting_;  ///< scratch sums only: no state
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
+    std::vector<AddedAcceleration> added_, addedSorted_;  ///< scratch of a step (sortAddedByChunk)
+    std::vector<std::size_t> addedStart_;
+    double termsCost_ = 0;  ///< the force terms' time a step (s, smoothed): the pair sums' shares
     Timers timers_;
     std::size_t tNeighbours_, tPressure_, tWalls_, tFluid_, tTerms_, tIntegrate_, tViscosity_, tGuards_,
         tRegularisation_;

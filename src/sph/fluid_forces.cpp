@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <utility>
 
 #include "core/error.hpp"
@@ -212,9 +214,23 @@ void FluidForces::prepareList(const ParticleSet& ps, const neighbor::StripList& 
     ownBatches_ = layout != neighbor::BatchLayout{8, false};
     if (ownBatches_) neighbor::packHalfList(list, layout, packed_);
     const std::uint32_t* start = ownBatches_ ? packed_.start.data() : list.batchStarts();
-    blockWork_.resize(list.blockCount());
-    for (std::size_t b = 0; b < blockWork_.size(); ++b)
-        blockWork_[b] = start[list.blockBegin(b + 1)] - start[list.blockBegin(b)] + 1;
+    // Each block's time until it is measured (the first call after a build): its batches + 1
+    // at the last list's time per batch (or ~21 ns, a batch's time on the development machine).
+    const std::size_t blocks = list.blockCount();
+    double seconds = 0, batches = 0;
+    for (std::size_t b = 0; b < blockCost_.size() && costsMeasured_; ++b) seconds += blockCost_[b];
+    batches = static_cast<double>(batchesCosted_);
+    const double perBatch = seconds > 0 && batches > 0 ? seconds / batches : 21e-9;
+    blockCost_.resize(blocks);
+    timedCost_.assign(blocks, 0.0);
+    batchesCosted_ = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const std::uint32_t nb = start[list.blockBegin(b + 1)] - start[list.blockBegin(b)] + 1;
+        blockCost_[b] = perBatch * static_cast<double>(nb);
+        batchesCosted_ += nb;
+    }
+    costsMeasured_ = false;
+    blockDone_ = std::make_unique<std::atomic<std::uint64_t>[]>(blocks);  // zeros: below every epoch
     flagsGeneration_ = list.generation();
     cacheLayout_ = layout;
 }
@@ -242,7 +258,7 @@ void FluidForces::prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCou
 }
 
 void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
-                              const std::function<void(std::size_t, std::size_t)>& beforePair) {
+                              const std::function<void(std::size_t, std::size_t)>& beforePair, const SideTask* side) {
     using namespace kernels;
     RBCSPH_CHECK(flagsGeneration_ == list.generation() && pairFlags_.size() == ps.size());
     const CubicSpline2D& k = kernel_;
@@ -301,37 +317,137 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
             }
         }
     };
-    // Blocks of strips: even ones at the same time (each writes only itself and the next
-    // block), then odd ones; inside a block, particles in index order. The order every sum
-    // is made in is fixed by the list alone, not by the threads.
+    // Blocks of strips in two colours: even ones first (each writes only itself and the next
+    // block), then odd ones; inside a block, particles in index order. The order every sum is
+    // made in is fixed by the list alone, not by the threads. An odd block b writes what even
+    // blocks b - 1 and b + 1 wrote, so it waits for those two alone (their flags), not for the
+    // whole first colour: no barrier between the colours, and the threads' shares need only be
+    // equal over both colours together.
     const std::size_t blocks = list.blockCount();
-    // Each thread takes a contiguous share of a colour's blocks of about equal work (batches),
-    // not of equal count: wall blocks have little. Contiguous shares keep a thread on the same
-    // part of the domain in both colours, so the rates it writes stay in its core's cache:
-    // giving the blocks largest first to the least loaded thread balanced the shear case
-    // better (2,524 against 2,628 batches on the busier thread) but interleaved the threads'
-    // blocks, and at 20k each thread then ran 1.3-1.6x slower per batch (measured per thread:
-    // the rates' cache lines crossed between the cores at every colour). Which thread runs a
-    // block does not change any sum.
-    const std::vector<std::size_t>& work = blockWork_;
+    // Each thread takes a contiguous range of blocks of about equal time, as measured (below),
+    // the side task's time counted on the last thread's share. Contiguous ranges keep a thread
+    // on its part of the domain in both colours, so the rates it writes stay in its core's
+    // cache: giving the blocks largest first to the least loaded thread balanced the shear case
+    // better but interleaved the threads' blocks, and at 20k each thread then ran 1.3-1.6x
+    // slower per batch (measured per thread: the rates' cache lines crossed between the cores
+    // at every colour). Which thread runs a block does not change any sum.
     std::size_t t = 0, nt = 1;
 #if defined(_OPENMP)
     t = static_cast<std::size_t>(omp_get_thread_num());
     nt = static_cast<std::size_t>(omp_get_num_threads());
 #endif
-    for (std::size_t colour = 0; colour < 2; ++colour) {
-        std::size_t total = 0;
-        for (std::size_t b = colour; b < blocks; b += 2) total += work[b];
-        std::size_t before = 0;
-        for (std::size_t b = colour; b < blocks; b += 2) {
-            // The block goes to the thread whose share holds the middle of its work.
-            const std::size_t owner = (2 * before + work[b]) * nt / (2 * total);
-            before += work[b];
-            if (owner != t) continue;
-            if (colour == 0 && beforePair) beforePair(list.blockBegin(b), list.blockBegin(std::min(b + 2, blocks)));
-            block(list.blockBegin(b), list.blockBegin(b + 1));
+    const std::vector<double>& cost = blockCost_;
+    double total = 0;
+    for (std::size_t b = 0; b < blocks; ++b) total += cost[b];
+    const double sideCost = side ? side->seconds : 0.0;
+    const double share = (total + sideCost) / static_cast<double>(nt);
+    // Block b goes to the thread whose share holds its middle, the side task's time counted
+    // before the first block (thread 0 runs it) or after the last (the last thread does),
+    // whichever leaves the busiest thread less to do. Every thread computes the same.
+    auto ownerOf = [&](double middle) { return std::min(nt - 1, static_cast<std::size_t>(middle / share)); };
+    auto busiest = [&](bool front) {
+        double before = front ? sideCost : 0.0, load = before, most = 0;
+        std::size_t current = 0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+            const std::size_t owner = ownerOf(before + 0.5 * cost[b]);
+            before += cost[b];
+            if (owner != current) {
+                most = std::max(most, load);
+                load = 0;
+                current = owner;
+            }
+            load += cost[b];
         }
+        if (!front) {
+            if (current != nt - 1) {
+                most = std::max(most, load);
+                load = 0;
+            }
+            load += sideCost;
+        }
+        return std::max(most, load);
+    };
+    const bool sideFirst = side && nt > 1 && busiest(true) < busiest(false);
+    // This thread's range [first, last).
+    std::size_t first = blocks, last = blocks;
+    double before = sideFirst ? sideCost : 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const std::size_t owner = ownerOf(before + 0.5 * cost[b]);
+        before += cost[b];
+        if (owner == t && first == blocks) first = b;
+        if (owner > t) {
+            last = b;
+            break;
+        }
+    }
+    if (first == blocks) last = blocks;  // no block of its own
+    if (side && t == (sideFirst ? 0 : nt - 1)) side->run();
+    // The blocks' times, measured now and then (after each build and every kTimedEvery calls):
+    // the clock is read at each block's start and end only in those calls.
+    const bool timed = pairCalls_ % kTimedEvery == 0 || !costsMeasured_;
+    const std::uint64_t epoch = pairEpoch_ + 1;
+    auto measure = [&](std::size_t b, auto&& f) {
+        if (!timed) return f();
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        timedCost_[b] = s;
+    };
+    auto evenBlock = [&](std::size_t b) {
+        measure(b, [&] {
+            if (beforePair) beforePair(list.blockBegin(b), list.blockBegin(std::min(b + 2, blocks)));
+            block(list.blockBegin(b), list.blockBegin(b + 1));
+        });
+        blockDone_[b].store(epoch, std::memory_order_release);
+    };
+    auto oddBlock = [&](std::size_t b) {
+        waitFor(b - 1, epoch);
+        if (b + 1 < blocks) waitFor(b + 1, epoch);
+        measure(b, [&] { block(list.blockBegin(b), list.blockBegin(b + 1)); });
+    };
+    if (first < last) {
+        // The first colour: the range's end blocks first (the neighbouring threads' odd blocks
+        // wait for them), then the others.
+        const std::size_t lastEven = (last - 1) % 2 == 0 ? last - 1 : last - 2;
+        const std::size_t firstEven = first % 2 == 0 ? first : first + 1;
+        if (firstEven < last) evenBlock(firstEven);
+        if (lastEven != firstEven && lastEven < last && lastEven > first) evenBlock(lastEven);
+        for (std::size_t b = firstEven + 2; b < lastEven; b += 2) evenBlock(b);
+        // The second colour: the odd blocks that wait for a neighbour's even block last.
+        const bool waitsBelow = first % 2 == 1, waitsAbove = (last - 1) % 2 == 1 && last < blocks;
+        for (std::size_t b = first % 2 == 1 ? first + 2 : first + 1; b < last; b += 2)
+            if (!(waitsAbove && b == last - 1)) oddBlock(b);
+        if (waitsBelow) oddBlock(first);
+        if (waitsAbove && last - 1 != first) oddBlock(last - 1);
+    }
 #pragma omp barrier
+#pragma omp master
+    {
+        // Read again only after the caller's next barrier or the region's end.
+        ++pairEpoch_;
+        ++pairCalls_;
+        if (timed) {
+            // The measured times, smoothed: a block's time is a few microseconds, and a
+            // preempted one should not set the shares for long.
+            for (std::size_t b = 0; b < blocks; ++b)
+                blockCost_[b] = costsMeasured_ ? 0.5 * (blockCost_[b] + timedCost_[b]) : timedCost_[b];
+            costsMeasured_ = true;
+        }
+    }
+}
+
+void FluidForces::waitFor(std::size_t b, std::uint64_t epoch) const {
+    // A short spin (the neighbour's block is usually done or nearly), then yielding the core.
+    for (int spins = 0; blockDone_[b].load(std::memory_order_acquire) < epoch; ++spins) {
+        if (spins < 4096) {
+#if defined(__x86_64__) || defined(__i386__)
+            __builtin_ia32_pause();
+#elif defined(__aarch64__)
+            asm volatile("yield");
+#endif
+        } else {
+            std::this_thread::yield();
+        }
     }
 }
 

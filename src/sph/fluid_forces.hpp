@@ -14,6 +14,8 @@
 /// results do not depend on the thread count; over a CellList (the reference) each i sums its
 /// own neighbours.
 #include <array>
+#include <atomic>
+#include <memory>
 #include <functional>
 #include <vector>
 
@@ -104,15 +106,25 @@ public:
     /// caller shares the chunks out (simd::forChunks). Precondition: prepareList.
     void prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCount>& bodyForce, bool withPressure,
                       std::size_t begin, std::size_t end);
+    /// Work for one thread of the team beside the pair sums (the Simulation's force terms):
+    /// `run` on the team's first or last thread (whichever balances the threads better) before
+    /// its blocks, `seconds` (its time, as the caller measured it) taken off that thread's
+    /// share of the blocks. It must not touch what the pair sums read or write.
+    struct SideTask {
+        std::function<void()> run;
+        double seconds = 0;
+    };
     /// The pair sums over the list's half list added to drho, ax, ay (prepareRange done on
-    /// every particle). Called by every thread of the enclosing parallel region, which it
-    /// synchronises with barriers between the two colours of blocks (and at its end), or
-    /// serially. Precondition: prepareList. `beforePair(begin, end)`, if given, runs first for
+    /// every particle). Called by every thread of the enclosing parallel region (each takes a
+    /// contiguous range of blocks; an odd block waits for the two even blocks beside it, not
+    /// for a barrier; one barrier at the end), or serially. Precondition: prepareList; between
+    /// two calls in one region, a barrier. `beforePair(begin, end)`, if given, runs first for
     /// each pair of blocks b, b + 1 (b even), particles [begin, end), on the thread that runs
     /// block b, before it: all that block b's and b + 1's particles meet in the first colour is
     /// there (the Simulation updates the walls of the pair in it: no barrier of their own).
     void addPairSums(ParticleSet& ps, const neighbor::StripList& list,
-                     const std::function<void(std::size_t, std::size_t)>& beforePair = {});
+                     const std::function<void(std::size_t, std::size_t)>& beforePair = {},
+                     const SideTask* side = nullptr);
 
 private:
 
@@ -128,8 +140,18 @@ private:
     // The half list in the target's layout, where it is not the list's own (8 lanes, masked).
     neighbor::PackedBatches packed_;
     bool ownBatches_ = false;
-    // Per block of the list: its batches + 1, the work the threads share out.
-    std::vector<std::size_t> blockWork_;
+    // Per block of the list: its time (s), the work the threads share out: from its batches
+    // until measured, then measured every kTimedEvery calls (smoothed); the last measurement.
+    // None changes a sum, only which thread computes it.
+    static constexpr std::uint64_t kTimedEvery = 16;
+    std::vector<double> blockCost_, timedCost_;
+    std::size_t batchesCosted_ = 0;
+    bool costsMeasured_ = false;
+    std::uint64_t pairCalls_ = 0;
+    // Per block: the last call of addPairSums (its epoch) whose first colour has done it.
+    std::unique_ptr<std::atomic<std::uint64_t>[]> blockDone_;
+    std::uint64_t pairEpoch_ = 0;
+    void waitFor(std::size_t block, std::uint64_t epoch) const;
     std::uint64_t flagsGeneration_ = ~std::uint64_t{0};
     neighbor::BatchLayout cacheLayout_{};
     bool scalarPairLoop_ = false;
