@@ -137,6 +137,35 @@ public:
             }
         }
     }
+    /// Two more shares for the lanes in `m`: a[index(k)] -= va, b[index(k)] -= vb lane k (the
+    /// pair loop's particle-shifting sums, on the steps that shift), as `share` writes them.
+    void subtract(Real* a, VReal va, Real* b, VReal vb, MReal m) const noexcept {
+        const DReal d;
+        if constexpr (kMaskedStores) {
+            const MReal mlo = hn::And(m, loM_), mhi = hn::And(m, hiM_);
+            auto update = [&](Real* p, VReal v) {
+                const VReal out = hn::Sub(loadLanes(p, mlo, mhi), v);
+                hn::BlendedStore(out, mlo, d, p + lo_);
+                hn::BlendedStore(out, mhi, d, hi(p));
+            };
+            update(a, va);
+            update(b, vb);
+        } else {
+            constexpr std::size_t kN = hn::MaxLanes(DReal());
+            alignas(64) Real la[kN], lb[kN];
+            hn::Store(va, d, la);
+            hn::Store(vb, d, lb);
+            alignas(8) std::uint8_t bits[8] = {};
+            hn::StoreMaskBits(d, m, bits);
+            for (std::uint32_t k = 0; k < kN; ++k) {
+                if (!(bits[0] >> k & 1u)) continue;
+                const std::uint32_t j =
+                    (loBits_ >> k & 1u) ? lo_ + k : static_cast<std::uint32_t>(hiBase_ + static_cast<std::int32_t>(k));
+                a[j] -= la[k];
+                b[j] -= lb[k];
+            }
+        }
+    }
 
 private:
     /// Lane k = p[index(k)] for the lanes of lo (first run) and hi (second run).

@@ -155,6 +155,14 @@ void Simulation::step() {
     // kick when its screen passed (the solve first, the shift only after a converged solve);
     // otherwise after the guards, each in a region of its own (the guards then stop the run).
     const bool shiftDue = shifting_ && shifting_->due(nextStep);
+    // On a step that shifts, the vector pair loop makes the shift's sums on its own pairs
+    // (zeroed in the first pass); the scalar pair loop leaves them to the shift's own loop.
+    const bool shiftSumsInPairs = shiftDue && fluid_.makesShiftSums();
+    if (shiftSumsInPairs) {
+        shifting_->prepareSums(n);
+        fluid_.setShiftSums({shifting_->sxData(), shifting_->syData(), shifting_->inverseWdx(),
+                             shifting_->params().antiClumping});
+    }
     const bool tailInRegion = implicitViscosity || shiftDue;
     bool shifted = false, solved = false;
     sph::ShiftResult shift;
@@ -173,6 +181,7 @@ void Simulation::step() {
             if (implicitViscosity) addLaggedViscousAcceleration(b, e);
             moved2 = std::max(moved2, integrate::kickDriftRange(ps_, kick, b, e, target));
             if (prepareNow) fluid_.prepareRange(ps_, params_.bodyForce, true, b, e);
+            if (shiftSumsInPairs) shifting_->clearSums(b, e);
         }
         clock.lap(tIntegrate_);
         // The rebuild decision, taken by every thread alike (no barrier: nothing changes the
@@ -229,7 +238,9 @@ void Simulation::step() {
                 clock.lap(tViscosity_);
             }
             if (bad == 0 && shiftDue && converged) {
-                const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
+                const Real tau = shifting_->params().interval * dt;
+                const sph::ShiftResult r = shiftSumsInPairs ? shifting_->apply(ps_, params_.box, tau)
+                                                            : shifting_->shift(ps_, list_, tau);
 #pragma omp master
                 {
                     shift = r;
@@ -240,6 +251,7 @@ void Simulation::step() {
         }
     }
     clock.lap(tailInRegion ? tRegularisation_ : tIntegrate_);
+    if (shiftSumsInPairs) fluid_.setShiftSums({});
     if (!terms_.empty()) {
         // The terms' time is their own phase, taken out of the pair sums' that it ran beside.
         timers_.add(tTerms_, termsSeconds);

@@ -268,7 +268,9 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
                         list.cutoff() < k.support() ? list.cutoff() * list.cutoff() : k.support() * k.support(),
                         params_.etaFactor * params_.h * params_.h, k.invH, -3.0 * k.sigma * k.invH * k.invH,
                         2.25 * k.sigma * k.invH * k.invH, -0.75 * k.sigma * k.invH, list.box().lx(),
-                        list.box().invLxImage()};
+                        list.box().invLxImage(), shiftSums_.sx, shiftSums_.sy, k.sigma, shiftSums_.invWdx,
+                        shiftSums_.R};
+    const std::uint8_t shiftFlag = shiftSums_.sx != nullptr ? kShift : 0;
     const auto& rep = params_.repulsion;
     const bool scalar = scalarPairLoop_;
     std::array<RepRow, kPhaseCount> repRows;
@@ -296,7 +298,7 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
             if (!scalar) {
                 const PairRun run{i, e, batches + batchStart[i], batchStart, &repRows[a], ps.mu[i] * viscousOn, ps.mu[i],
                                   wall};
-                variants[f](in, run);
+                variants[f | shiftFlag](in, run);
                 i = e;
                 continue;
             }

@@ -106,6 +106,17 @@ public:
     /// caller shares the chunks out (simd::forChunks). Precondition: prepareList.
     void prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCount>& bodyForce, bool withPressure,
                       std::size_t begin, std::size_t end);
+    /// Particle shifting's concentration-gradient sums made by the vector pair loop on the
+    /// same pairs (kernels::PairInputs::sx; sph/shifting_sun2017.hpp's formula, whose scalar
+    /// loop ShiftingSun2017::computeSums is the reference): addPairSums adds them to sx, sy
+    /// (zeroed by the caller) until cleared with nulls. Not with the scalar pair loop.
+    struct ShiftSums {
+        Real *sx = nullptr, *sy = nullptr;
+        Real invWdx = 0, R = 0;  ///< 1/W(dx) and the anti-clumping R of the pair weight
+    };
+    void setShiftSums(const ShiftSums& s) noexcept { shiftSums_ = s; }
+    /// Whether addPairSums can make them (the vector pair loop).
+    bool makesShiftSums() const noexcept { return !scalarPairLoop_; }
     /// Work for one thread of the team beside the pair sums (the Simulation's force terms):
     /// `run` on the team's first or last thread (whichever balances the threads better) before
     /// its blocks, `seconds` (its time, as the caller measured it) taken off that thread's
@@ -155,6 +166,7 @@ private:
     std::uint64_t flagsGeneration_ = ~std::uint64_t{0};
     neighbor::BatchLayout cacheLayout_{};
     bool scalarPairLoop_ = false;
+    ShiftSums shiftSums_{};
 };
 
 }  // namespace rbcsph::sph

@@ -36,7 +36,7 @@ constexpr auto kWall = static_cast<std::int64_t>(Phase::Wall);
 /// velocity in the viscous term); Uniform: every candidate has i's mass and viscosity (m_j =
 /// m_i: i's and j's shares are the same products). One call runs a whole run of particles, so
 /// the constants are set up once per run, not once per particle.
-template <bool Wrap, bool Rep, bool Walls, bool Uniform>
+template <bool Wrap, bool Rep, bool Walls, bool Uniform, bool Shift>
 void pairRun(const PairInputs& in, const PairRun& run) {
     const DReal d;
     const DPhase di;
@@ -60,7 +60,10 @@ void pairRun(const PairInputs& in, const PairRun& run) {
     const VReal zero = hn::Zero(d);
     const VReal rc2 = hn::Set(d, in.rc2), eta2 = hn::Set(d, in.eta2), lx = hn::Set(d, in.lx),
                 invLx = hn::Set(d, in.invLx), mui = hn::Set(d, run.mu), muMat = hn::Set(d, run.muMaterial);
-    const SplineLanes<DReal> spline(d, in.invH, 1.0, in.fInA, in.fInB, in.fOut);  // F only: sigma unused
+    const SplineLanes<DReal> spline(d, in.invH, in.sigma, in.fInA, in.fInB, in.fOut);  // sigma: W for the shift
+    Real* const sxOut = in.sx;
+    Real* const syOut = in.sy;
+    const VReal shiftInvWdx = hn::Set(d, in.shiftInvWdx), shiftR = hn::Set(d, in.shiftR), one = hn::Set(d, 1.0);
     PhaseTable<DReal> tabD, tabDj, tabR;
     if constexpr (Rep) {
         tabD = PhaseTable<DReal>(d, run.rep->D);
@@ -81,7 +84,9 @@ void pairRun(const PairInputs& in, const PairRun& run) {
         if constexpr (Uniform) twoMuIri = hn::Set(d, 2.0 * run.mu * irs[i]);
         else iri = hn::Set(d, irs[i]);
         const neighbor::StripList::Batch* const btEnd = bt + (run.batchStart[i + 1] - run.batchStart[i]);
-        VReal sr = zero, sx = zero, sy = zero;
+        VReal sr = zero, sx = zero, sy = zero, ssx = zero, ssy = zero;
+        VReal voli = zero;
+        if constexpr (Shift) voli = hn::Set(d, ms[i] * irs[i]);
         for (; bt != btEnd; ++bt) {
             const BatchLanes bl(*bt);
             VReal dx = hn::Sub(xi, bl.load(xs));
@@ -155,12 +160,27 @@ void pairRun(const PairInputs& in, const PairRun& run) {
             sy = hn::IfThenElse(near, hn::Add(sy, siy), sy);
             // j's share: drho_j += m_i C, a_j -= m_i T + g_ji r_ij.
             bl.share(drhoOut, mC, axOut, sjx, ayOut, sjy, store);
+            if constexpr (Shift) {
+                // g = [1 + R (W/W(dx))^4] F; i's sum gains V_j g r_ij, j's loses V_i g r_ij.
+                const VReal w = hn::Mul(sph::HWY_NAMESPACE::kernelValue(spline, hn::Mul(r, spline.invH)), shiftInvWdx);
+                const VReal w2 = hn::Mul(w, w);
+                const VReal g = hn::Mul(hn::MulAdd(shiftR, hn::Mul(w2, w2), one), F);
+                const VReal gj = hn::Mul(hn::Mul(mj, bl.load(irs)), g);
+                ssx = hn::IfThenElse(near, hn::MulAdd(gj, dx, ssx), ssx);
+                ssy = hn::IfThenElse(near, hn::MulAdd(gj, dy, ssy), ssy);
+                const VReal gi = hn::Mul(voli, g);
+                bl.subtract(sxOut, hn::Mul(gi, dx), syOut, hn::Mul(gi, dy), store);
+            }
         }
         // i's own sums join the shares it has had so far (walls keep their zero rates).
         if (!iWall) {
             drhoOut[i] += hn::GetLane(hn::SumOfLanes(d, sr));
             axOut[i] += hn::GetLane(hn::SumOfLanes(d, sx));
             ayOut[i] += hn::GetLane(hn::SumOfLanes(d, sy));
+            if constexpr (Shift) {
+                sxOut[i] += hn::GetLane(hn::SumOfLanes(d, ssx));
+                syOut[i] += hn::GetLane(hn::SumOfLanes(d, ssy));
+            }
         }
     }
 }
@@ -169,8 +189,8 @@ void pairRun(const PairInputs& in, const PairRun& run) {
 /// and Walls.
 template <std::size_t F>
 constexpr PairKernel variant() {
-    constexpr bool wrap = F & kWrap, rep = F & kRep, walls = F & kWalls;
-    return &pairRun<wrap, rep, walls, (F & kUniform) != 0 && !rep && !walls>;
+    constexpr bool wrap = F & kWrap, rep = F & kRep, walls = F & kWalls, shift = F & kShift;
+    return &pairRun<wrap, rep, walls, (F & kUniform) != 0 && !rep && !walls, shift>;
 }
 template <std::size_t... F>
 constexpr std::array<PairKernel, sizeof...(F)> variantTable(std::index_sequence<F...>) {

@@ -26,6 +26,12 @@ struct PairInputs {
     Real fInA, fInB;  ///< F = fInA + fInB q       for q < 1  (sigma/h^2 (-3 + 2.25 q))
     Real fOut;        ///< F = fOut (2 - q)^2 / r  for q >= 1 (-0.75 sigma/h)
     Real lx, invLx;   ///< box length and 1/lx for periodic images (0: a closed box)
+    /// Particle shifting's concentration-gradient sums (sph/shifting_sun2017.hpp), on the steps
+    /// that shift (the kShift variants): s_i += V_j g_ij r_ij, s_j -= V_i g_ij r_ij with
+    /// V = m/rho (m times 1/rho here), g = [1 + R (W/W(dx))^4] F (shiftPairWeight), every pair
+    /// of the half list but wall-wall ones; walls' own sums are not made.
+    Real *sx = nullptr, *sy = nullptr;
+    Real sigma = 0, shiftInvWdx = 0, shiftR = 0;  ///< the spline's sigma (for W), 1/W(dx), R
 };
 
 /// The repulsion a particle of one phase feels from (D) and exerts on (Dj) each phase, and the
@@ -48,9 +54,10 @@ struct PairRun {
 
 /// The variants of the pair loop, by a particle's flags: periodic wrap (1), repulsion wired
 /// for some pair (2), walls among its candidates or i a wall (4), every candidate of i's mass
-/// and viscosity (8; only without 2 and 4).
-inline constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4, kUniform = 8;
-inline constexpr std::size_t kVariants = 16;
+/// and viscosity (8; only without 2 and 4); with particle shifting's sums (16: the steps
+/// that shift).
+inline constexpr std::uint8_t kWrap = 1, kRep = 2, kWalls = 4, kUniform = 8, kShift = 16;
+inline constexpr std::size_t kVariants = 32;
 using PairKernel = void (*)(const PairInputs&, const PairRun&);
 
 /// The per-particle passes: the pressure of every non-wall particle from its EOS, and the

@@ -125,6 +125,16 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
     }
 }
 
+void ShiftingSun2017::prepareSums(std::size_t n) {
+    sx_.resize(n);
+    sy_.resize(n);
+}
+
+void ShiftingSun2017::clearSums(std::size_t begin, std::size_t end) {
+    std::fill(sx_.begin() + static_cast<std::ptrdiff_t>(begin), sx_.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+    std::fill(sy_.begin() + static_cast<std::ptrdiff_t>(begin), sy_.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+}
+
 Real volumeDensityOffset(const ParticleSet& ps) {
     const std::size_t chunks = (ps.size() + kSumChunk - 1) / kSumChunk;
     std::vector<Real> sums(3 * chunks);

@@ -110,6 +110,19 @@ public:
     /// with `conserveVolume`, offset every non-wall density by volumeDensityOffset. Every
     /// calling thread gets the same result.
     ShiftResult apply(ParticleSet& ps, const Box& box, Real tau) const;
+    /// The sums made elsewhere: by the fluid's vector pair loop on the steps that shift
+    /// (sph::FluidForces::setShiftSums; the same formula on the same pairs, to round-off).
+    /// prepareSums sizes them (serially), clearSums zeroes [begin, end) (any thread); apply
+    /// then reads them.
+    void prepareSums(std::size_t n);
+    void clearSums(std::size_t begin, std::size_t end);
+    Real* sxData() noexcept { return sx_.data(); }
+    Real* syData() noexcept { return sy_.data(); }
+    /// The sums (1/m) of the last computeSums or pair loop.
+    const std::vector<Real>& sx() const noexcept { return sx_; }
+    const std::vector<Real>& sy() const noexcept { return sy_; }
+    /// 1/W(dx), the pair weight's normalisation.
+    Real inverseWdx() const noexcept { return invWdx_; }
     /// One call of both (the Simulation's step phase).
     ShiftResult shift(ParticleSet& ps, const neighbor::StripList& list, Real tau) {
         computeSums(ps, list);

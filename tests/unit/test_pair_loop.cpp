@@ -22,6 +22,7 @@
 #include "neighbor/strip_list.hpp"
 #include "simd/target.hpp"
 #include "sph/fluid_forces.hpp"
+#include "sph/shifting_sun2017.hpp"
 
 using namespace rbcsph;
 
@@ -158,6 +159,53 @@ TEST(HalfList, RatesEqualTheGatherOverTheCellList) {
             expectSameFields(ref, got, {&ParticleSet::drho, &ParticleSet::ax, &ParticleSet::ay},
                              (scalar ? "scalar loop over the batches of " : "vector loop of ") + simd::targetName(t));
         }
+}
+
+TEST(HalfList, ShiftSumsOfThePairLoopEqualTheShiftingLoopOnEveryTarget) {
+    // On the steps that shift, the vector pair loop makes particle shifting's sums on its own
+    // pairs (kShift variants); ShiftingSun2017::computeSums, the plain loop over the same half
+    // list, is the reference. Tolerance 1e-12 of the largest |sum|: as expectSameFields, the
+    // same ~24 terms per particle added in another order (and V_j as m_j (1/rho_j), not
+    // m_j/rho_j: an ulp per term).
+    Listed s;
+    auto& [m, ff, rc, skin, l] = s;
+    neighbor::CellList cells;
+    cells.build(m.box, rc, m.ps.x, m.ps.y);
+    ff.computePressure(m.ps);
+    boundary::updateWallsAdami2012(m.ps, cells, ff, {});
+    sph::ShiftingParams sp;
+    sp.spacing = kDx;
+    sp.diffusivity = 1e-9;
+    sp.maxShift = 0.1 * kDx;
+    sph::ShiftingSun2017 ref(sp, ff.kernel());
+    ref.computeSums(m.ps, l);
+    const Real scale = std::max(maxAbs(ref.sx()), maxAbs(ref.sy()));
+    ASSERT_GT(scale, 0.0);
+    std::size_t compared = 0;
+    for (simd::Target t : simd::availableTargets()) {
+        ParticleSet got = m.ps;
+        ff.setTarget(t);
+        ff.useScalarPairLoop(false);
+        ASSERT_TRUE(ff.makesShiftSums());
+        sph::ShiftingSun2017 fused(sp, ff.kernel());
+        fused.prepareSums(got.size());
+        fused.clearSums(0, got.size());
+        ff.setShiftSums({fused.sxData(), fused.syData(), fused.inverseWdx(), sp.antiClumping});
+        ff.computeRates(got, l);
+        ff.setShiftSums({});
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            if (got.phase[i] == static_cast<std::int32_t>(Phase::Wall)) continue;  // walls' own sums are not made
+            ASSERT_NEAR(fused.sx()[i], ref.sx()[i], 1e-12 * scale) << simd::targetName(t) << ", particle " << i;
+            ASSERT_NEAR(fused.sy()[i], ref.sy()[i], 1e-12 * scale) << simd::targetName(t) << ", particle " << i;
+            ++compared;
+        }
+        // The rates are those of the loop without the sums, bit for bit.
+        ParticleSet plain = m.ps;
+        ff.computeRates(plain, l);
+        EXPECT_EQ(plain.ax, got.ax) << simd::targetName(t);
+        EXPECT_EQ(plain.drho, got.drho) << simd::targetName(t);
+    }
+    EXPECT_GT(compared, 0u);
 }
 
 TEST(HalfList, WallStateEqualsTheGatherOverTheCellList) {
