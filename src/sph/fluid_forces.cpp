@@ -218,18 +218,19 @@ void FluidForces::prepareList(const ParticleSet& ps, const neighbor::StripList& 
     // at the last list's time per batch (or ~21 ns, a batch's time on the development machine).
     const std::size_t blocks = list.blockCount();
     double seconds = 0, batches = 0;
-    for (std::size_t b = 0; b < blockCost_.size() && costsMeasured_; ++b) seconds += blockCost_[b];
+    for (std::size_t b = 0; b < blockCost_.size() && timingsSinceBuild_ > 0; ++b) seconds += blockCost_[b];
     batches = static_cast<double>(batchesCosted_);
     const double perBatch = seconds > 0 && batches > 0 ? seconds / batches : 21e-9;
     blockCost_.resize(blocks);
     timedCost_.assign(blocks, 0.0);
+    lastTimed_.assign(blocks, 0.0);
     batchesCosted_ = 0;
     for (std::size_t b = 0; b < blocks; ++b) {
         const std::uint32_t nb = start[list.blockBegin(b + 1)] - start[list.blockBegin(b)] + 1;
         blockCost_[b] = perBatch * static_cast<double>(nb);
         batchesCosted_ += nb;
     }
-    costsMeasured_ = false;
+    timingsSinceBuild_ = 0;
     blockDone_ = std::make_unique<std::atomic<std::uint64_t>[]>(blocks);  // zeros: below every epoch
     flagsGeneration_ = list.generation();
     cacheLayout_ = layout;
@@ -384,9 +385,10 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
     }
     if (first == blocks) last = blocks;  // no block of its own
     if (side && t == (sideFirst ? 0 : nt - 1)) side->run();
-    // The blocks' times, measured now and then (after each build and every kTimedEvery calls):
+    // The blocks' times, measured now and then (the first two calls after each build, then every
+    // kTimedEvery calls):
     // the clock is read at each block's start and end only in those calls.
-    const bool timed = pairCalls_ % kTimedEvery == 0 || !costsMeasured_;
+    const bool timed = pairCalls_ % kTimedEvery == 0 || timingsSinceBuild_ < 2;
     const std::uint64_t epoch = pairEpoch_ + 1;
     auto measure = [&](std::size_t b, auto&& f) {
         if (!timed) return f();
@@ -429,11 +431,13 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
         ++pairEpoch_;
         ++pairCalls_;
         if (timed) {
-            // The measured times, smoothed: a block's time is a few microseconds, and a
-            // preempted one should not set the shares for long.
-            for (std::size_t b = 0; b < blocks; ++b)
-                blockCost_[b] = costsMeasured_ ? 0.5 * (blockCost_[b] + timedCost_[b]) : timedCost_[b];
-            costsMeasured_ = true;
+            // The lesser of a block's last two times: a block takes microseconds, and one that
+            // the host preempted (or a thread's wait for another) must not set the shares.
+            for (std::size_t b = 0; b < blocks; ++b) {
+                blockCost_[b] = timingsSinceBuild_ > 0 ? std::min(lastTimed_[b], timedCost_[b]) : timedCost_[b];
+                lastTimed_[b] = timedCost_[b];
+            }
+            ++timingsSinceBuild_;
         }
     }
 }

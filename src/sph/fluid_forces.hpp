@@ -152,12 +152,13 @@ private:
     neighbor::PackedBatches packed_;
     bool ownBatches_ = false;
     // Per block of the list: its time (s), the work the threads share out: from its batches
-    // until measured, then measured every kTimedEvery calls (smoothed); the last measurement.
-    // None changes a sum, only which thread computes it.
+    // until measured, then the lesser of its last two measurements (every kTimedEvery calls);
+    // the measurement of the current call and of the one before. None changes a sum, only
+    // which thread computes it.
     static constexpr std::uint64_t kTimedEvery = 16;
-    std::vector<double> blockCost_, timedCost_;
+    std::vector<double> blockCost_, timedCost_, lastTimed_;
     std::size_t batchesCosted_ = 0;
-    bool costsMeasured_ = false;
+    int timingsSinceBuild_ = 0;
     std::uint64_t pairCalls_ = 0;
     // Per block: the last call of addPairSums (its epoch) whose first colour has done it.
     std::unique_ptr<std::atomic<std::uint64_t>[]> blockDone_;
