@@ -104,70 +104,68 @@ public:
     /// j's shares of a pair term, for the lanes in `m` (a subset of mask()): a[index(k)] += va,
     /// b[index(k)] -= vb, c[index(k)] -= vc lane k (drho, ax, ay in the pair loop).
     void share(Real* a, VReal va, Real* b, VReal vb, Real* c, VReal vc, MReal m) const noexcept {
-        const DReal d;
         if constexpr (kMaskedStores) {
             // Both runs' lanes in one vector, one operation, a masked store for each run.
             const MReal mlo = hn::And(m, loM_), mhi = hn::And(m, hiM_);
-            auto update = [&](Real* p, VReal v, bool subtract) {
-                const VReal cur = loadLanes(p, mlo, mhi);
-                const VReal out = subtract ? hn::Sub(cur, v) : hn::Add(cur, v);
-                hn::BlendedStore(out, mlo, d, p + lo_);
-                hn::BlendedStore(out, mhi, d, hi(p));
-            };
-            update(a, va, false);
-            update(b, vb, true);
-            update(c, vc, true);
+            updateMasked<false>(a, va, mlo, mhi);
+            updateMasked<true>(b, vb, mlo, mhi);
+            updateMasked<true>(c, vc, mlo, mhi);
         } else {
             // Lane by lane, the three arrays together (one pass over the mask's bits): the same
             // operations, so the same rounding, as vector ones.
-            constexpr std::size_t kN = hn::MaxLanes(DReal());
-            alignas(64) Real la[kN], lb[kN], lc[kN];
+            alignas(64) Real la[kLanes], lb[kLanes], lc[kLanes];
+            const DReal d;
             hn::Store(va, d, la);
             hn::Store(vb, d, lb);
             hn::Store(vc, d, lc);
-            alignas(8) std::uint8_t bits[8] = {};
-            hn::StoreMaskBits(d, m, bits);
-            for (std::uint32_t k = 0; k < kN; ++k) {
-                if (!(bits[0] >> k & 1u)) continue;
-                const std::uint32_t j =
-                    (loBits_ >> k & 1u) ? lo_ + k : static_cast<std::uint32_t>(hiBase_ + static_cast<std::int32_t>(k));
+            forLanes(m, [&](std::uint32_t k, std::uint32_t j) {
                 a[j] += la[k];
                 b[j] -= lb[k];
                 c[j] -= lc[k];
-            }
+            });
         }
     }
     /// Two more shares for the lanes in `m`: a[index(k)] -= va, b[index(k)] -= vb lane k (the
     /// pair loop's particle-shifting sums, on the steps that shift), as `share` writes them.
     void subtract(Real* a, VReal va, Real* b, VReal vb, MReal m) const noexcept {
-        const DReal d;
         if constexpr (kMaskedStores) {
             const MReal mlo = hn::And(m, loM_), mhi = hn::And(m, hiM_);
-            auto update = [&](Real* p, VReal v) {
-                const VReal out = hn::Sub(loadLanes(p, mlo, mhi), v);
-                hn::BlendedStore(out, mlo, d, p + lo_);
-                hn::BlendedStore(out, mhi, d, hi(p));
-            };
-            update(a, va);
-            update(b, vb);
+            updateMasked<true>(a, va, mlo, mhi);
+            updateMasked<true>(b, vb, mlo, mhi);
         } else {
-            constexpr std::size_t kN = hn::MaxLanes(DReal());
-            alignas(64) Real la[kN], lb[kN];
+            alignas(64) Real la[kLanes], lb[kLanes];
+            const DReal d;
             hn::Store(va, d, la);
             hn::Store(vb, d, lb);
-            alignas(8) std::uint8_t bits[8] = {};
-            hn::StoreMaskBits(d, m, bits);
-            for (std::uint32_t k = 0; k < kN; ++k) {
-                if (!(bits[0] >> k & 1u)) continue;
-                const std::uint32_t j =
-                    (loBits_ >> k & 1u) ? lo_ + k : static_cast<std::uint32_t>(hiBase_ + static_cast<std::int32_t>(k));
+            forLanes(m, [&](std::uint32_t k, std::uint32_t j) {
                 a[j] -= la[k];
                 b[j] -= lb[k];
-            }
+            });
         }
     }
 
 private:
+    static constexpr std::size_t kLanes = hn::MaxLanes(DReal());
+    /// p[index(k)] += v (or -=) lane k for the lanes of mlo (first run) and mhi (second run):
+    /// one read of both runs, one operation, a masked store for each run.
+    template <bool Subtract>
+    void updateMasked(Real* p, VReal v, MReal mlo, MReal mhi) const noexcept {
+        const DReal d;
+        const VReal cur = loadLanes(p, mlo, mhi);
+        const VReal out = Subtract ? hn::Sub(cur, v) : hn::Add(cur, v);
+        hn::BlendedStore(out, mlo, d, p + lo_);
+        hn::BlendedStore(out, mhi, d, hi(p));
+    }
+    /// f(k, index(k)) for each lane k of m, in lane order.
+    template <class F>
+    void forLanes(MReal m, F&& f) const noexcept {
+        alignas(8) std::uint8_t bits[8] = {};
+        hn::StoreMaskBits(DReal(), m, bits);
+        for (std::uint32_t k = 0; k < kLanes; ++k) {
+            if (!(bits[0] >> k & 1u)) continue;
+            f(k, (loBits_ >> k & 1u) ? lo_ + k : static_cast<std::uint32_t>(hiBase_ + static_cast<std::int32_t>(k)));
+        }
+    }
     /// Lane k = p[index(k)] for the lanes of lo (first run) and hi (second run).
     VReal loadLanes(const Real* p, MReal lo, MReal hi) const noexcept {
         const DReal d;
