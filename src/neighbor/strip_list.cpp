@@ -102,65 +102,65 @@ void StripList::build(const Box& box, Real cutoff, Real skin, const std::vector<
     const Real halfLx = 0.5 * lx;
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
-    // Each window's last answers, by strip offset (-3..3) and window (the box's, the image's):
-    // consecutive particles of a strip have their windows a few places apart.
-    std::uint32_t hintFirst[8][2] = {}, hintLast[8][2] = {};
+        // Each window's last answers, by strip offset (-3..3) and window (the box's, the image's):
+        // consecutive particles of a strip have their windows a few places apart.
+        std::uint32_t hintFirst[8][2] = {}, hintLast[8][2] = {};
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-        const Real xi = x[i], yi = y[i];
-        Range* out = &ranges_[i * kMaxRanges];
-        int c = 0;
-        const int si = stripOf(yi, box, stripHeight_, strips_);
-        const int s0 = stripOf(yi - R, box, stripHeight_, strips_);
-        const int s1 = stripOf(yi + R, box, stripHeight_, strips_);
-        for (int s = s0; s <= s1; ++s) {
-            // Nearest distance from yi to the strip (its members lie inside it at build; the
-            // first and last strips also hold anything clamped into them, so they reach out).
-            const Real lo = s == 0 ? -HUGE_VAL : box.ylo + s * stripHeight_;
-            const Real hi = s == strips_ - 1 ? HUGE_VAL : box.ylo + (s + 1) * stripHeight_;
-            const Real dy = yi < lo ? lo - yi : (yi > hi ? yi - hi : 0.0);
-            if (dy >= R) continue;
-            const Real chord = std::sqrt(R * R - dy * dy);
-            const std::uint32_t b = stripStart_[static_cast<std::size_t>(s)];
-            const std::uint32_t e = stripStart_[static_cast<std::size_t>(s) + 1];
-            // Indices of the strip with a <= x <= z, trimmed at both ends to the first and
-            // last particle within R of i (the chord over the strip's nearest edge holds the
-            // strip's corners too: trimmed, a row of particles gives just the row's pairs).
-            // The minimum image along x (R < lx/2, so a separation beyond half the box is the
-            // image's, and either image of one at exactly half the box is out of reach).
-            auto within = [&](std::uint32_t j) {
-                Real ex = xi - xs[j];
-                if (box.periodic) ex = ex > halfLx ? ex - lx : (ex < -halfLx ? ex + lx : ex);
-                const Real ey = yi - ys[j];
-                return ex * ex + ey * ey < R2;
-            };
-            const auto slot = static_cast<std::size_t>(std::clamp(s - si + 3, 0, 7));
-            auto window = [&](Real a, Real z, std::size_t w) {
-                auto first = lowerFrom(xs, b, e, hintFirst[slot][w], a);
-                auto last = upperFrom(xs, first, e, std::max(first, hintLast[slot][w]), z);
-                hintFirst[slot][w] = first;
-                hintLast[slot][w] = last;
-                while (first < last && !within(first)) ++first;
-                while (last > first && !within(last - 1)) --last;
-                if (first < last) out[c++] = Range{first, last};
-            };
-            const Real a = xi - chord, z = xi + chord;
-            if (!box.periodic) {  // a closed box: nothing beyond its edges
-                window(a, z, 0);
-            } else if (a < box.xlo) {  // wraps below: [xlo, z] and the image [a + lx, xhi)
-                window(box.xlo, z, 0);
-                window(a + lx, box.xhi, 1);
-            } else if (z >= box.xhi) {  // wraps above
-                window(box.xlo, z - lx, 1);
-                window(a, box.xhi, 0);
-            } else {
-                window(a, z, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Real xi = x[i], yi = y[i];
+            Range* out = &ranges_[i * kMaxRanges];
+            int c = 0;
+            const int si = stripOf(yi, box, stripHeight_, strips_);
+            const int s0 = stripOf(yi - R, box, stripHeight_, strips_);
+            const int s1 = stripOf(yi + R, box, stripHeight_, strips_);
+            for (int s = s0; s <= s1; ++s) {
+                // Nearest distance from yi to the strip (its members lie inside it at build; the
+                // first and last strips also hold anything clamped into them, so they reach out).
+                const Real lo = s == 0 ? -HUGE_VAL : box.ylo + s * stripHeight_;
+                const Real hi = s == strips_ - 1 ? HUGE_VAL : box.ylo + (s + 1) * stripHeight_;
+                const Real dy = yi < lo ? lo - yi : (yi > hi ? yi - hi : 0.0);
+                if (dy >= R) continue;
+                const Real chord = std::sqrt(R * R - dy * dy);
+                const std::uint32_t b = stripStart_[static_cast<std::size_t>(s)];
+                const std::uint32_t e = stripStart_[static_cast<std::size_t>(s) + 1];
+                // Indices of the strip with a <= x <= z, trimmed at both ends to the first and
+                // last particle within R of i (the chord over the strip's nearest edge holds the
+                // strip's corners too: trimmed, a row of particles gives just the row's pairs).
+                // The minimum image along x (R < lx/2, so a separation beyond half the box is the
+                // image's, and either image of one at exactly half the box is out of reach).
+                auto within = [&](std::uint32_t j) {
+                    Real ex = xi - xs[j];
+                    if (box.periodic) ex = ex > halfLx ? ex - lx : (ex < -halfLx ? ex + lx : ex);
+                    const Real ey = yi - ys[j];
+                    return ex * ex + ey * ey < R2;
+                };
+                const auto slot = static_cast<std::size_t>(std::clamp(s - si + 3, 0, 7));
+                auto window = [&](Real a, Real z, std::size_t w) {
+                    auto first = lowerFrom(xs, b, e, hintFirst[slot][w], a);
+                    auto last = upperFrom(xs, first, e, std::max(first, hintLast[slot][w]), z);
+                    hintFirst[slot][w] = first;
+                    hintLast[slot][w] = last;
+                    while (first < last && !within(first)) ++first;
+                    while (last > first && !within(last - 1)) --last;
+                    if (first < last) out[c++] = Range{first, last};
+                };
+                const Real a = xi - chord, z = xi + chord;
+                if (!box.periodic) {  // a closed box: nothing beyond its edges
+                    window(a, z, 0);
+                } else if (a < box.xlo) {  // wraps below: [xlo, z] and the image [a + lx, xhi)
+                    window(box.xlo, z, 0);
+                    window(a + lx, box.xhi, 1);
+                } else if (z >= box.xhi) {  // wraps above
+                    window(box.xlo, z - lx, 1);
+                    window(a, box.xhi, 0);
+                } else {
+                    window(a, z, 0);
+                }
             }
+            count_[i] = static_cast<std::uint8_t>(c);
+            // Near the periodic edge now or after moving skin/2: distances need the minimum image.
+            nearEdge_[i] = box.periodic && (xi - R - skin < box.xlo || xi + R + skin >= box.xhi) ? 1 : 0;
         }
-        count_[i] = static_cast<std::uint8_t>(c);
-        // Near the periodic edge now or after moving skin/2: distances need the minimum image.
-        nearEdge_[i] = box.periodic && (xi - R - skin < box.xlo || xi + R + skin >= box.xhi) ? 1 : 0;
-    }
     }
     // The half list: the ranges clipped to j > i, packed in order into batches of 8 lanes of
     // at most two runs each (a run that does not fit goes on in the next batch).

@@ -171,8 +171,9 @@ void Simulation::step() {
     // rebuild when due (one thread); the pair loop in two colours of blocks, the walls of each
     // pair of blocks updated in the first, the force terms beside it on one thread; the second
     // kick with its screen (and the terms' accelerations). Four synchronisations a step, the
-    // region's start and end included: each costs ~1.4-3 us on the development machine. The implicit viscous solve
-    // and the shift follow in the same region (their loops shared out, core/team.hpp).
+    // region's start and end included: each costs ~1.4-3 us on the development machine. The
+    // implicit viscous solve and the shift follow in the same region (their loops shared out,
+    // core/team.hpp).
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
 #pragma omp for schedule(static) reduction(max : moved2)

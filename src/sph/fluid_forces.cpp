@@ -328,12 +328,12 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
     // equal over both colours together.
     const std::size_t blocks = list.blockCount();
     // Each thread takes a contiguous range of blocks of about equal time, as measured (below),
-    // the side task's time counted on the last thread's share. Contiguous ranges keep a thread
-    // on its part of the domain in both colours, so the rates it writes stay in its core's
-    // cache: giving the blocks largest first to the least loaded thread balanced the shear case
-    // better but interleaved the threads' blocks, and at 20k each thread then ran 1.3-1.6x
-    // slower per batch (measured per thread: the rates' cache lines crossed between the cores
-    // at every colour). Which thread runs a block does not change any sum.
+    // the side task's time counted on the first or the last thread's share. Contiguous ranges
+    // keep a thread on its part of the domain in both colours, so the rates it writes stay in
+    // its core's cache: giving the blocks largest first to the least loaded thread balanced the
+    // shear case better but interleaved the threads' blocks, and at 20k each thread then ran
+    // 1.3-1.6x slower per batch (measured per thread: the rates' cache lines crossed between the
+    // cores at every colour). Which thread runs a block does not change any sum.
     std::size_t t = 0, nt = 1;
 #if defined(_OPENMP)
     t = static_cast<std::size_t>(omp_get_thread_num());
@@ -347,7 +347,10 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
     // Block b goes to the thread whose share holds its middle, the side task's time counted
     // before the first block (thread 0 runs it) or after the last (the last thread does),
     // whichever leaves the busiest thread less to do. Every thread computes the same.
-    auto ownerOf = [&](double middle) { return std::min(nt - 1, static_cast<std::size_t>(middle / share)); };
+    auto ownerOf = [&](double middle) {
+        const double q = share > 0 ? middle / share : 0.0;
+        return q >= static_cast<double>(nt - 1) ? nt - 1 : static_cast<std::size_t>(q);
+    };
     auto busiest = [&](bool front) {
         double before = front ? sideCost : 0.0, load = before, most = 0;
         std::size_t current = 0;
@@ -385,10 +388,10 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
     }
     if (first == blocks) last = blocks;  // no block of its own
     if (side && t == (sideFirst ? 0 : nt - 1)) side->run();
-    // The blocks' times, measured now and then (the first two calls after each build, then every
-    // kTimedEvery calls):
-    // the clock is read at each block's start and end only in those calls.
-    const bool timed = pairCalls_ % kTimedEvery == 0 || timingsSinceBuild_ < 2;
+    // The blocks' times, measured now and then with more than one thread (the first two calls
+    // after each build, then every kTimedEvery calls): the clock is read at each block's start
+    // and end only in those calls.
+    const bool timed = nt > 1 && (pairCalls_ % kTimedEvery == 0 || timingsSinceBuild_ < 2);
     const std::uint64_t epoch = pairEpoch_ + 1;
     auto measure = [&](std::size_t b, auto&& f) {
         if (!timed) return f();
