@@ -199,11 +199,15 @@ TEST(HalfList, ShiftSumsOfThePairLoopEqualTheShiftingLoopOnEveryTarget) {
             ASSERT_NEAR(fused.sy()[i], ref.sy()[i], 1e-12 * scale) << simd::targetName(t) << ", particle " << i;
             ++compared;
         }
-        // The rates are those of the loop without the sums, bit for bit.
+        // The rates are those of the loop without the sums: bit for bit where the target's
+        // multiply-adds are the hardware's (or there is none to fuse), to round-off where a build
+        // whose baseline has FMA (-march=x86-64-v3) lets the compiler fuse the emulated ones of
+        // SSE4 and the portable fallback differently in the two variants (measured there: the
+        // last bits of some rates).
         ParticleSet plain = m.ps;
         ff.computeRates(plain, l);
-        EXPECT_EQ(plain.ax, got.ax) << simd::targetName(t);
-        EXPECT_EQ(plain.drho, got.drho) << simd::targetName(t);
+        expectSameFields(plain, got, {&ParticleSet::drho, &ParticleSet::ax, &ParticleSet::ay},
+                         std::string("the rates beside the shift's sums on ") + simd::targetName(t));
     }
     EXPECT_GT(compared, 0u);
 }
