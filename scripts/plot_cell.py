@@ -17,7 +17,6 @@ by cell; suspension.png the rheology of suspension.csv):
 
     /usr/bin/python3 scripts/plot_cell.py RUN_DIR [--velocity-time T]
 """
-import csv
 import json
 import sys
 import xml.etree.ElementTree as ET
@@ -29,13 +28,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = [h.split(" [")[0] for h in rows[0]]
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {n: data[:, i] for i, n in enumerate(names)}
+from csv_table import read_csv  # noqa: E402  (scripts/csv_table.py, beside this file)
 
 
 def read_vtu(path):

@@ -5,7 +5,6 @@ error and kinetic energy against time.
 
     /usr/bin/python3 scripts/plot_channel.py RUN_DIR   ->  RUN_DIR/profiles.png, RUN_DIR/errors.png
 """
-import csv
 import json
 import sys
 from pathlib import Path
@@ -16,13 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = [h.split(" [")[0] for h in rows[0]]
-    data = np.array([[float(v) for v in r] for r in rows[1:]]) if len(rows) > 1 else np.zeros((0, len(names)))
-    return {n: data[:, i] for i, n in enumerate(names)}
+from csv_table import read_csv  # noqa: E402  (scripts/csv_table.py, beside this file)
 
 
 def main(run):

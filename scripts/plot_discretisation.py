@@ -11,7 +11,6 @@
     /usr/bin/python3 scripts/plot_discretisation.py --out FIG.png --time T RUN_DIR[=LABEL] ...
 """
 import argparse
-import csv
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -22,13 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = [h.split(" [")[0] for h in rows[0]]
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {n: data[:, i] for i, n in enumerate(names)}
+from csv_table import read_csv  # noqa: E402  (scripts/csv_table.py, beside this file)
 
 
 def read_vtu(path):

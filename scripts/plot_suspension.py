@@ -13,7 +13,6 @@ uniform start) and FIGURE_PREFIX_profile.png (the velocity profile and where the
 averaged over the last third of the frames, against the plasma's Poiseuille profile; and the
 cells' share of the particles within 2 um of a wall against time: the layer forming).
 """
-import csv
 import json
 import math
 import os
@@ -21,15 +20,9 @@ import sys
 
 import numpy as np
 
+from csv_table import read_csv  # noqa: E402  (scripts/csv_table.py, beside this file)
+
 ORDER = ["ht15", "ht25", "ht35", "stiff25"]
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    head = [h.split(" [")[0] for h in rows[0]]
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {h: data[:, i] for i, h in enumerate(head)}
 
 
 def pries_viscosity(hd, d_um):

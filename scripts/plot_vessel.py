@@ -13,7 +13,6 @@ cases/stenosis_flux.toml, ...), each drawing the walls as they are (their partic
 
     /usr/bin/python3 scripts/plot_vessel.py RUN_DIR
 """
-import csv
 import json
 import sys
 import xml.etree.ElementTree as ET
@@ -25,15 +24,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from csv_table import read_csv  # noqa: E402  (scripts/csv_table.py, beside this file)
+
 PHASES = [(0, "plasma", "tab:blue"), (1, "cytoplasm", "tab:green"), (2, "membrane", "tab:red"), (3, "wall", "k")]
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    names = [h.split(" [")[0] for h in rows[0]]
-    data = np.array([[float(v) for v in r] for r in rows[1:]]) if len(rows) > 1 else np.zeros((0, len(names)))
-    return {n: data[:, i] for i, n in enumerate(names)}
 
 
 def read_vtu(path):
