@@ -59,8 +59,7 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
     // shared out (orphaned `omp for`), each followed by its barrier.
 #pragma omp single
     {
-        sx_.resize(n);
-        sy_.resize(n);
+        prepareSums(n);
         vol_.resize(n);
     }
 #pragma omp for schedule(static)
