@@ -13,6 +13,8 @@
 /// exit, so that the loop has no data-dependent branch: what an empty batch costs (its
 /// arithmetic, no memory touched) against a real one (the same arithmetic and its loads and
 /// stores).
+/// ShareMode (K = 1): what the read-modify-write of j's shares costs, by loops that skip part
+/// of it (their rates are wrong, their error counters large: timings only).
 ///   build/bench/bench_pair_tiles --benchmark_min_time=0.3
 /// Counters: batches per tile and per particle, and the largest rate error against a scalar
 /// double reference over the same pairs, relative to the largest rate.
@@ -38,11 +40,21 @@ namespace {
 using namespace rbcsph;
 using neighbor::StripList;
 
-template <int K, bool PadToMost = false>
+/// What j's shares do (ShareMode::Add alone gives the right rates; the others measure what the
+/// read-modify-write of j's rates costs, their rates are wrong).
+enum class ShareMode {
+    Add,            ///< the production loop's: masked load, add, masked store
+    StoreOnly,      ///< the masked stores without the loads
+    None,           ///< no j shares at all (i's sums only)
+    LoadElsewhere,  ///< the loads from other arrays than the stores (no store-to-load dependency)
+    NotFirstRun,    ///< Add, but none for the first run of a particle's first batch (its own strip)
+};
+
+template <int K, bool PadToMost = false, ShareMode Shares = ShareMode::Add>
 struct Tiles : bench::PreparedLammps {
     std::vector<StripList::Batch> batches;
     std::vector<std::uint32_t> start;  ///< tile t's batches [start[t], start[t + 1]); tile t = particles K t ...
-    std::vector<Real> pr, ir, drho, ax, ay;
+    std::vector<Real> pr, ir, drho, ax, ay, rd, rx, ry;  // rd, rx, ry: LoadElsewhere's reads
     std::size_t n = 0, tiles = 0;
 
     explicit Tiles(long size) : bench::PreparedLammps(size) {
@@ -80,7 +92,7 @@ struct Tiles : bench::PreparedLammps {
             for (std::size_t t = 0; t <= tiles; ++t) start[t] = static_cast<std::uint32_t>(t * most);
             batches = std::move(padded);
         }
-        for (auto* v : {&pr, &ir, &drho, &ax, &ay}) v->resize(n);
+        for (auto* v : {&pr, &ir, &drho, &ax, &ay, &rd, &rx, &ry}) v->resize(n);
     }
 
     void rates() {
@@ -166,9 +178,24 @@ struct Tiles : bench::PreparedLammps {
                     jy = _mm512_mask_add_pd(jy, near, jy, ty);
                 }
                 if (any == 0) continue;
-                bl.store(dr, _mm512_add_pd(bl.load(dr, any), jr), any);
-                bl.store(fx, _mm512_sub_pd(bl.load(fx, any), jx), any);
-                bl.store(fy, _mm512_sub_pd(bl.load(fy, any), jy), any);
+                if constexpr (Shares == ShareMode::Add) {
+                    bl.store(dr, _mm512_add_pd(bl.load(dr, any), jr), any);
+                    bl.store(fx, _mm512_sub_pd(bl.load(fx, any), jx), any);
+                    bl.store(fy, _mm512_sub_pd(bl.load(fy, any), jy), any);
+                } else if constexpr (Shares == ShareMode::StoreOnly) {
+                    bl.store(dr, jr, any);
+                    bl.store(fx, jx, any);
+                    bl.store(fy, jy, any);
+                } else if constexpr (Shares == ShareMode::NotFirstRun) {
+                    const __mmask8 own = bt == batches.data() + start[t] ? static_cast<__mmask8>(any & bl.hiMask) : any;
+                    bl.store(dr, _mm512_add_pd(bl.load(dr, own), jr), own);
+                    bl.store(fx, _mm512_sub_pd(bl.load(fx, own), jx), own);
+                    bl.store(fy, _mm512_sub_pd(bl.load(fy, own), jy), own);
+                } else if constexpr (Shares == ShareMode::LoadElsewhere) {
+                    bl.store(dr, _mm512_add_pd(bl.load(rd.data(), any), jr), any);
+                    bl.store(fx, _mm512_sub_pd(bl.load(rx.data(), any), jx), any);
+                    bl.store(fy, _mm512_sub_pd(bl.load(ry.data(), any), jy), any);
+                }
             }
             for (int q = 0; q < kk; ++q) {
                 const std::size_t i = a + static_cast<std::size_t>(q);
@@ -186,9 +213,9 @@ struct Tiles : bench::PreparedLammps {
     }
 };
 
-template <int K, bool PadToMost = false>
+template <int K, bool PadToMost = false, ShareMode Shares = ShareMode::Add>
 void BM_PairTiles(benchmark::State& st) {
-    Tiles<K, PadToMost> p(st.range(0));
+    Tiles<K, PadToMost, Shares> p(st.range(0));
     const auto [errRho, errA] = p.error();
     for (auto _ : st) p.rates();
     const auto n = static_cast<double>(p.n);
@@ -201,6 +228,10 @@ void BM_PairTiles(benchmark::State& st) {
 BENCHMARK(BM_PairTiles<1>)->Apply(bench::prototypeSizes);
 BENCHMARK(BM_PairTiles<2>)->Apply(bench::prototypeSizes);
 BENCHMARK(BM_PairTiles<1, true>)->Apply(bench::prototypeSizes);
+BENCHMARK(BM_PairTiles<1, false, ShareMode::StoreOnly>)->Apply(bench::prototypeSizes);
+BENCHMARK(BM_PairTiles<1, false, ShareMode::None>)->Apply(bench::prototypeSizes);
+BENCHMARK(BM_PairTiles<1, false, ShareMode::LoadElsewhere>)->Apply(bench::prototypeSizes);
+BENCHMARK(BM_PairTiles<1, false, ShareMode::NotFirstRun>)->Apply(bench::prototypeSizes);
 
 }  // namespace
 #endif
