@@ -6,6 +6,7 @@
 
 #include "boundary/wall_kernels.hpp"
 #include "core/error.hpp"
+#include "core/team.hpp"
 #include "neighbor/batch_layout.hpp"
 
 namespace rbcsph::boundary {
@@ -180,12 +181,13 @@ void WallsAdami2012::updateShared(ParticleSet& ps, const neighbor::StripList& li
     }
     // The walls out of the fluid's reach take the no-fluid state.
     const std::size_t aloneChunks = (alone_.size() + kWallChunk - 1) / kWallChunk;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < aloneChunks; ++c) {
         const std::size_t kb = c * kWallChunk, ke = std::min(alone_.size(), kb + kWallChunk);
         for (std::size_t k = kb; k < ke; ++k) setWallState(ps, alone_[k], 0, 0, 0, 0, fluid.params().eos);
         prepareWalls(ps, fluid, bodyForce, alone_, kb, ke);
     }
+    teamBarrier();
 }
 
 void WallsAdami2012::updateRange(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,

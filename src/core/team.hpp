@@ -5,6 +5,14 @@
 /// same scalars from shared partial sums. Such code can run inside the step's one parallel
 /// region (sim::Simulation::step: no fork and join of its own) or, called from serial code, in
 /// a region of its own.
+///
+/// The team's barriers are `teamBarrier()`, not `#pragma omp barrier` or a worksharing
+/// construct's implicit one (the loops say `nowait`): libgomp's barrier makes a futex system
+/// call every time, even in a team of one thread (measured on the development guest: 1.0 us a
+/// barrier with one thread, 1.3 us with two, against ~0.2 us for a cache line handed between
+/// its two cores, bench/bench_cores.cpp), and the implicit step takes 30-40 of them a step.
+#include <atomic>
+#include <thread>
 #include <utility>
 
 #if defined(_OPENMP)
@@ -12,6 +20,92 @@
 #endif
 
 namespace rbcsph {
+
+/// A barrier for the threads of one team that waits by spinning (a short spin with the
+/// processor's pause hint, then yielding the core; yielding at once when the team has more
+/// threads than the machine has cores, as libgomp throttles its own spin then), with no system
+/// call while the threads have cores of their own. Every write a thread
+/// made before wait() is visible to every thread after it (the arrivals' release, the last
+/// arrival's acquire and release of the generation). Reusable at once: a thread that leaves
+/// and arrives again counts for the next generation.
+class SpinBarrier {
+public:
+    void wait(int threads) noexcept {
+        if (threads <= 1) return;
+        const unsigned generation = generation_.load(std::memory_order_acquire);
+        if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads - 1) {
+            arrived_.store(0, std::memory_order_relaxed);
+            generation_.store(generation + 1, std::memory_order_release);
+            return;
+        }
+        const int spinLimit = threads <= cores() ? 4096 : 0;
+        for (int spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
+            if (spins < spinLimit) pause();
+            else std::this_thread::yield();
+        }
+    }
+    /// The threads the machine runs at once (at least 1).
+    static int cores() noexcept {
+        static const int n = [] {
+            const unsigned c = std::thread::hardware_concurrency();
+            return c == 0 ? 1 : static_cast<int>(c);
+        }();
+        return n;
+    }
+    /// The processor's spin-wait hint.
+    static void pause() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#elif defined(__aarch64__)
+        asm volatile("yield");
+#endif
+    }
+
+private:
+    alignas(64) std::atomic<int> arrived_{0};
+    alignas(64) std::atomic<unsigned> generation_{0};
+};
+
+namespace detail {
+/// The barrier of the innermost region that declared one (TeamBarrierScope), and its level.
+inline thread_local SpinBarrier* teamBarrierOf = nullptr;
+inline thread_local int teamBarrierLevel = -1;
+}  // namespace detail
+
+/// Declared by every thread at the start of a parallel region (and destroyed at its end):
+/// teamBarrier() in the region, and in the team code it calls, waits on `b`.
+class TeamBarrierScope {
+public:
+    explicit TeamBarrierScope(SpinBarrier& b) noexcept
+        : previous_(detail::teamBarrierOf), previousLevel_(detail::teamBarrierLevel) {
+        detail::teamBarrierOf = &b;
+#if defined(_OPENMP)
+        detail::teamBarrierLevel = omp_get_level();
+#endif
+    }
+    ~TeamBarrierScope() {
+        detail::teamBarrierOf = previous_;
+        detail::teamBarrierLevel = previousLevel_;
+    }
+    TeamBarrierScope(const TeamBarrierScope&) = delete;
+    TeamBarrierScope& operator=(const TeamBarrierScope&) = delete;
+
+private:
+    SpinBarrier* previous_;
+    int previousLevel_;
+};
+
+/// A barrier of the caller's team: the region's SpinBarrier where it declared one, OpenMP's
+/// otherwise (nothing outside a region).
+inline void teamBarrier() noexcept {
+#if defined(_OPENMP)
+    if (detail::teamBarrierOf != nullptr && detail::teamBarrierLevel == omp_get_level()) {
+        detail::teamBarrierOf->wait(omp_get_num_threads());
+        return;
+    }
+#pragma omp barrier
+#endif
+}
 
 /// Whether the caller is one of several threads of an active parallel region.
 inline bool inTeam() noexcept {
@@ -22,14 +116,25 @@ inline bool inTeam() noexcept {
 #endif
 }
 
+/// f() on one thread of the caller's team (`omp single` without its barrier), then the team's
+/// barrier.
+template <class F>
+void teamSingle(F&& f) {
+#pragma omp single nowait
+    f();
+    teamBarrier();
+}
+
 /// r = f() run by the caller's team if it is in one (every thread gets its own r), else by a
 /// region of its own (several threads when `parallel`), whose main thread's r is returned.
 template <class F>
 auto asTeam(bool parallel, F&& f) {
     if (inTeam()) return f();
     decltype(f()) out{};
+    SpinBarrier barrier;
 #pragma omp parallel if (parallel)
     {
+        const TeamBarrierScope scope(barrier);
         auto r = f();
 #pragma omp master
         out = std::move(r);

@@ -13,6 +13,7 @@
 
 #include "boundary/wall_adami2012.hpp"
 #include "core/error.hpp"
+#include "core/team.hpp"
 #include "integrate/kick_drift.hpp"
 #include "simd/chunks.hpp"
 
@@ -150,7 +151,29 @@ void Simulation::step() {
         };
     }
     PhaseClock clock(timers_);
-    Real moved2 = 0, bad = 0;
+    // The team's barrier (core/team.hpp: no system call), and each thread's part of the two
+    // reductions (the largest displacement, the screen's count) kPad apart, combined by every
+    // thread after a barrier: max and a count, the same in any order.
+    SpinBarrier barrier;
+    constexpr std::size_t kPad = 8;
+#if defined(_OPENMP)
+    teamParts_.assign(2 * kPad * static_cast<std::size_t>(omp_get_max_threads()), 0.0);
+#else
+    teamParts_.assign(2 * kPad, 0.0);
+#endif
+    Real* const parts = teamParts_.data();
+    auto teamMax = [parts](int threads, std::size_t k) {
+        Real m = 0;
+        for (int t = 0; t < threads; ++t) m = std::max(m, parts[2 * kPad * static_cast<std::size_t>(t) + k]);
+        return m;
+    };
+    auto teamSum = [parts](int threads, std::size_t k) {
+        Real s = 0;
+        for (int t = 0; t < threads; ++t) s += parts[2 * kPad * static_cast<std::size_t>(t) + k];
+        return s;
+    };
+    int teamSize = 1;
+    Real bad = 0;
     // The implicit viscous solve and particle shifting run inside the region after the second
     // kick when its screen passed (the solve first, the shift only after a converged solve);
     // otherwise after the guards, each in a region of its own (the guards then stop the run).
@@ -176,14 +199,25 @@ void Simulation::step() {
     // core/team.hpp).
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
-#pragma omp for schedule(static) reduction(max : moved2)
+        const TeamBarrierScope scope(barrier);
+        int tid = 0, threads = 1;
+#if defined(_OPENMP)
+        tid = omp_get_thread_num();
+        threads = omp_get_num_threads();
+#endif
+        Real* const mine = parts + 2 * kPad * static_cast<std::size_t>(tid);
+        Real movedMine = 0;
+#pragma omp for schedule(static) nowait
         for (std::size_t c = 0; c < chunks; ++c) {
             const std::size_t b = c * simd::kChunk, e = std::min(n, b + simd::kChunk);
             if (implicitViscosity) addLaggedViscousAcceleration(b, e);
-            moved2 = std::max(moved2, integrate::kickDriftRange(ps_, kick, b, e, target));
+            movedMine = std::max(movedMine, integrate::kickDriftRange(ps_, kick, b, e, target));
             if (prepareNow) fluid_.prepareRange(ps_, params_.bodyForce, true, b, e);
             if (shiftSumsInPairs) shifting_->clearSums(b, e);
         }
+        mine[0] = movedMine;
+        teamBarrier();
+        const Real moved2 = teamMax(threads, 0);
         clock.lap(tIntegrate_);
         // The rebuild decision, taken by every thread alike (no barrier: nothing changes the
         // list unless all have decided to rebuild, and then they wait for one another first).
@@ -192,6 +226,7 @@ void Simulation::step() {
         {
             time_ += dt;
             step_ = nextStep;
+            teamSize = threads;
         }
         if (rebuild) {
 #pragma omp barrier
@@ -216,19 +251,22 @@ void Simulation::step() {
         // The second kick screens the state it leaves in the same pass; only when something
         // fails the screen do the guards' exact checks run (and name the particle).
         if (!failed) {
-#pragma omp for schedule(static) reduction(+ : bad) nowait
+            Real badMine = 0;
+#pragma omp for schedule(static) nowait
             for (std::size_t c = 0; c < chunks; ++c) {
                 if (!terms_.empty()) addTermsAccelerations(c);
-                bad += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
-                                                     std::min(n, (c + 1) * simd::kChunk), target);
+                badMine += integrate::kickAndScreenRange(ps_, 0.5 * dt, screen, c * simd::kChunk,
+                                                         std::min(n, (c + 1) * simd::kChunk), target);
             }
+            mine[1] = badMine;
         }
         if (tailInRegion && !failed) {
-#pragma omp barrier
-            // `bad` is complete after the barrier.
+            teamBarrier();
+            // The screen's count is complete after the barrier.
+            const Real badTeam = teamSum(threads, 1);
             clock.lap(tIntegrate_);
             bool converged = true;
-            if (bad == 0 && implicitViscosity) {
+            if (badTeam == 0 && implicitViscosity) {
                 const solver::CgStats st = solveViscosityTeam();
                 converged = st.converged;
 #pragma omp master
@@ -238,7 +276,7 @@ void Simulation::step() {
                 }
                 clock.lap(tViscosity_);
             }
-            if (bad == 0 && shiftDue && converged) {
+            if (badTeam == 0 && shiftDue && converged) {
                 const Real tau = shifting_->params().interval * dt;
                 const sph::ShiftResult r = shiftSumsInPairs ? shifting_->apply(ps_, params_.box, tau)
                                                             : shifting_->shift(ps_, list_, tau);
@@ -252,6 +290,7 @@ void Simulation::step() {
         }
     }
     clock.lap(tailInRegion ? tRegularisation_ : tIntegrate_);
+    bad = teamSum(teamSize, 1);  // the region's end is a barrier
     if (shiftSumsInPairs) fluid_.setShiftSums({});
     if (!terms_.empty()) {
         // The terms' time is their own phase, taken out of the pair sums' that it ran beside.

@@ -163,6 +163,7 @@ private:
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<std::uint32_t> indexOfId_;
     std::vector<AddedAcceleration> added_, addedSorted_;  ///< scratch of a step (sortAddedByChunk)
+    std::vector<Real> teamParts_;  ///< each thread's part of the step's reductions (step)
     std::vector<std::size_t> addedStart_;
     double termsCost_ = 0;  ///< the force terms' time a step (s, smoothed): the pair sums' shares
     Timers timers_;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "core/team.hpp"
 #include "core/types.hpp"
 
 namespace rbcsph::simd {
@@ -19,12 +20,14 @@ inline constexpr std::size_t kChunk = 256;
 inline std::size_t chunkCount(std::size_t n) noexcept { return (n + kChunk - 1) / kChunk; }
 
 /// f(begin, end) for each chunk of [0, n), as an orphaned `omp for` (work-shared inside a
-/// parallel region, all chunks on the calling thread outside one).
+/// parallel region, all chunks on the calling thread outside one), then the team's barrier
+/// (core/team.hpp).
 template <class F>
 void forChunks(std::size_t n, F&& f) {
     const std::size_t chunks = chunkCount(n);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < chunks; ++c) f(c * kChunk, std::min(n, (c + 1) * kChunk));
+    teamBarrier();
 }
 
 /// The same in a parallel region of its own (when n >= kParallelMinParticles).

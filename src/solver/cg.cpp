@@ -16,7 +16,7 @@ namespace {
 template <class F>
 void teamPass2(std::size_t n, Real* part, Real& s0, Real& s1, F&& f) {
     const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < chunks; ++c) {
         const std::size_t k0 = c * kReductionChunk;
         const std::size_t k1 = k0 + kReductionChunk < n ? k0 + kReductionChunk : n;
@@ -25,6 +25,7 @@ void teamPass2(std::size_t n, Real* part, Real& s0, Real& s1, F&& f) {
         part[2 * c] = combine(a);
         part[2 * c + 1] = combine(b);
     }
+    teamBarrier();
     s0 = 0;
     s1 = 0;
     for (std::size_t c = 0; c < chunks; ++c) {
@@ -47,8 +48,7 @@ void teamApply(LinearOperator& A, std::span<const Real> x, std::span<Real> y) {
         A.apply(x, y);
         return;
     }
-#pragma omp single
-    A.apply(x, y);
+    teamSingle([&] { A.apply(x, y); });
 }
 
 /// The solve, run by every thread of a team (or by one): the same iterates on every thread.
@@ -77,8 +77,9 @@ CgStats solveTeam(LinearOperator& A, std::span<const Real> b, std::span<Real> x,
     const Real bb = teamSum(n, partA, [bp](std::size_t k) { return bp[k] * bp[k]; });
     CgStats st;
     if (bb == 0) {
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (std::size_t k = 0; k < n; ++k) x[k] = 0;
+        teamBarrier();
         st.converged = true;
         return st;
     }
@@ -123,8 +124,9 @@ CgStats solveTeam(LinearOperator& A, std::span<const Real> b, std::span<Real> x,
         });
         const Real beta = rzNew / rz;
         rz = rzNew;
-#pragma omp for simd schedule(static)
+#pragma omp for simd schedule(static) nowait
         for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
+        teamBarrier();
     }
     st.residual = std::sqrt(rr / bb);
     st.converged = rr <= tol2;

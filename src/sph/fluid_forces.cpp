@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/team.hpp"
 #include "simd/chunks.hpp"
 #include "sph/fluid_kernels.hpp"
 #include "sph/viscosity_morris1997.hpp"
@@ -240,10 +241,12 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                                const std::array<Vec2, kPhaseCount>& bodyForce) {
     prepareList(ps, list);
     const std::size_t n = ps.size();
+    SpinBarrier barrier;
 #pragma omp parallel if (n >= kParallelMinParticles)
     {
+        const TeamBarrierScope scope(barrier);
         // Once per particle: p/rho^2, 1/rho, mu/rho, so the loop holds no divisions; the rates
-        // start from the body force. (The `omp for` ends with a barrier.)
+        // start from the body force. (forChunks ends with the team's barrier.)
         simd::forChunks(n, [&](std::size_t b, std::size_t e) { prepareRange(ps, bodyForce, false, b, e); });
         addPairSums(ps, list);
     }
@@ -427,7 +430,7 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
         if (waitsBelow) oddBlock(first);
         if (waitsAbove && last - 1 != first) oddBlock(last - 1);
     }
-#pragma omp barrier
+    teamBarrier();
 #pragma omp master
     {
         // Read again only after the caller's next barrier or the region's end.
@@ -448,15 +451,8 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
 void FluidForces::waitFor(std::size_t b, std::uint64_t epoch) const {
     // A short spin (the neighbour's block is usually done or nearly), then yielding the core.
     for (int spins = 0; blockDone_[b].load(std::memory_order_acquire) < epoch; ++spins) {
-        if (spins < 4096) {
-#if defined(__x86_64__) || defined(__i386__)
-            __builtin_ia32_pause();
-#elif defined(__aarch64__)
-            asm volatile("yield");
-#endif
-        } else {
-            std::this_thread::yield();
-        }
+        if (spins < 4096) SpinBarrier::pause();
+        else std::this_thread::yield();
     }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "core/team.hpp"
 
 namespace rbcsph::sph {
 
@@ -57,16 +58,16 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
     const std::size_t n = ps.size();
     // Called by every thread of a parallel region (or by one, outside any): the loops below are
     // shared out (orphaned `omp for`), each followed by its barrier.
-#pragma omp single
-    {
+    teamSingle([&] {
         prepareSums(n);
         vol_.resize(n);
-    }
-#pragma omp for schedule(static)
+    });
+#pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
         vol_[i] = ps.mass[i] / ps.rho[i];
         sx_[i] = sy_[i] = 0;
     }
+    teamBarrier();
     const Real* x = ps.x.data();
     const Real* y = ps.y.data();
     const Real* vol = vol_.data();
@@ -118,9 +119,10 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
     // Even blocks at the same time, then odd ones: the order of every sum is the list's alone.
     const auto blocks = static_cast<long long>(list.blockCount());
     for (long long colour = 0; colour < 2; ++colour) {
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (long long b = colour; b < blocks; b += 2)
             block(list.blockBegin(static_cast<std::size_t>(b)), list.blockBegin(static_cast<std::size_t>(b) + 1));
+        teamBarrier();
     }
 }
 
@@ -147,12 +149,11 @@ ShiftResult ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) co
     const Real dTau = params_.diffusivity * tau;
     // Every thread of a region (or one), as computeSums: the chunks shared out, each thread then
     // adds the chunks' sums in chunk order itself (the same result on every thread).
-#pragma omp single
-    {
+    teamSingle([&] {
         sums_.resize(3 * chunks);
         capped_.resize(chunks);
-    }
-#pragma omp for schedule(static)
+    });
+#pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < chunks; ++c) {
         const std::size_t i0 = c * kSumChunk, i1 = std::min(n, i0 + kSumChunk);
         std::size_t capped = 0;
@@ -167,14 +168,16 @@ ShiftResult ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) co
         // The volume constraint's sums need only masses and densities, which the shift keeps.
         if (params_.conserveVolume) volumeSums(ps, i0, i1, &sums_[3 * c]);
     }
+    teamBarrier();
     ShiftResult out;
     for (std::size_t c = 0; c < chunks; ++c) out.capped += capped_[c];
     if (params_.conserveVolume) {
         out.densityOffset = offsetFromSums(sums_.data(), chunks);
         const Real offset = out.densityOffset;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (std::size_t i = 0; i < n; ++i)
             if (ps.phase[i] != kWall) ps.rho[i] += offset;
+        teamBarrier();
     }
     return out;
 }

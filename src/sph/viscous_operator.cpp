@@ -20,8 +20,9 @@ constexpr std::size_t kRowsPerItem = 256;
 template <class F>
 void forRows(std::size_t n, F&& f) {
     const std::size_t items = (n + kRowsPerItem - 1) / kRowsPerItem;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t c = 0; c < items; ++c) f(c * kRowsPerItem, std::min(n, (c + 1) * kRowsPerItem));
+    teamBarrier();
 }
 
 /// Compressed rows from the (row, partner, slot) triples that `pairs(add)` gives, twice (once to
@@ -118,8 +119,7 @@ void ViscousOperator::assemble(const ParticleSet& ps, const neighbor::StripList&
 void ViscousOperator::assembleTeam(const ParticleSet& ps, const neighbor::StripList& list, const CubicSpline2D& kernel,
                                    Real eta2, Real dt, const Real* lagVx, const Real* lagVy) {
     const std::size_t n = ps.size();
-#pragma omp single
-    {
+    teamSingle([&] {
         if (generation_ != list.generation() || fluidStart_.size() != n + 1) refreshRows(ps, list);
         if (!ownBatches_) batches_ = list.batches(0), batchStart_ = list.batchStarts();  // the list may have moved
         n_ = n;
@@ -128,7 +128,7 @@ void ViscousOperator::assembleTeam(const ParticleSet& ps, const neighbor::StripL
         invRho_.resize(n);
         avgVx_.resize(n);
         avgVy_.resize(n);
-    }
+    });
     if (lagVx == nullptr) lagVx = ps.vx.data();
     if (lagVy == nullptr) lagVy = ps.vy.data();
     forRows(n, [&](std::size_t b, std::size_t e) {
@@ -257,11 +257,10 @@ solver::CgStats ImplicitViscosity::stepTeam(ParticleSet& ps, const neighbor::Str
     op_.assembleTeam(ps, list, kernel, eta2, dt, lagVx, lagVy);
     const std::size_t n = ps.size();
     const std::size_t chunks = (n + kRowsPerItem - 1) / kRowsPerItem;
-#pragma omp single
-    {
+    teamSingle([&] {
         for (auto* v : {&b_, &x_, &d_, &sv_, &sd_, &r0_}) v->resize(2 * n);
         mvPartials_.resize(chunks);
-    }
+    });
     const std::vector<Real>& wr = op_.wallRhs();
     const Real back = lagged * dt;
     // v* (the kicks' velocity less the lagged viscous half-kick) into x_, for S v*; the warm
