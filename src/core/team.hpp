@@ -116,6 +116,29 @@ inline bool inTeam() noexcept {
 #endif
 }
 
+/// f() by every thread of a parallel region of its own (when `parallel` and more than one
+/// thread may run) with a SpinBarrier in force for teamBarrier(), else by the caller alone with
+/// no region at all: libgomp's fork and join cost 1.1 us even for a team of one thread
+/// (measured; its orphaned constructs, `omp for`, `single`, `master`, run serially outside a
+/// region, at no cost). Called inside a team, a region of its own is nested: as OpenMP does,
+/// one thread each.
+template <class F>
+void teamRegion(bool parallel, F&& f) {
+    SpinBarrier barrier;
+#if defined(_OPENMP)
+    if (omp_in_parallel() || (parallel && omp_get_max_threads() > 1)) {
+#pragma omp parallel if (parallel)
+        {
+            const TeamBarrierScope scope(barrier);
+            f();
+        }
+        return;
+    }
+#endif
+    const TeamBarrierScope scope(barrier);
+    f();
+}
+
 /// f() on one thread of the caller's team (`omp single` without its barrier), then the team's
 /// barrier.
 template <class F>
@@ -131,14 +154,11 @@ template <class F>
 auto asTeam(bool parallel, F&& f) {
     if (inTeam()) return f();
     decltype(f()) out{};
-    SpinBarrier barrier;
-#pragma omp parallel if (parallel)
-    {
-        const TeamBarrierScope scope(barrier);
+    teamRegion(parallel, [&] {
         auto r = f();
 #pragma omp master
         out = std::move(r);
-    }
+    });
     return out;
 }
 

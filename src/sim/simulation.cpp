@@ -151,10 +151,9 @@ void Simulation::step() {
         };
     }
     PhaseClock clock(timers_);
-    // The team's barrier (core/team.hpp: no system call), and each thread's part of the two
-    // reductions (the largest displacement, the screen's count) kPad apart, combined by every
-    // thread after a barrier: max and a count, the same in any order.
-    SpinBarrier barrier;
+    // Each thread's part of the two reductions (the largest displacement, the screen's count)
+    // kPad apart, combined by every thread after a team barrier (core/team.hpp: no system
+    // call): max and a count, the same in any order.
     constexpr std::size_t kPad = 8;
 #if defined(_OPENMP)
     teamParts_.assign(2 * kPad * static_cast<std::size_t>(omp_get_max_threads()), 0.0);
@@ -197,9 +196,7 @@ void Simulation::step() {
     // region's start and end included: each costs ~1.4-3 us on the development machine. The
     // implicit viscous solve and the shift follow in the same region (their loops shared out,
     // core/team.hpp).
-#pragma omp parallel if (n >= kParallelMinParticles)
-    {
-        const TeamBarrierScope scope(barrier);
+    teamRegion(n >= kParallelMinParticles, [&] {
         int tid = 0, threads = 1;
 #if defined(_OPENMP)
         tid = omp_get_thread_num();
@@ -288,7 +285,7 @@ void Simulation::step() {
                 clock.lap(tRegularisation_);
             }
         }
-    }
+    });
     clock.lap(tailInRegion ? tRegularisation_ : tIntegrate_);
     bad = teamSum(teamSize, 1);  // the region's end is a barrier
     if (shiftSumsInPairs) fluid_.setShiftSums({});
@@ -307,12 +304,11 @@ void Simulation::step() {
     if (implicitViscosity) {
         ScopedTimer t(timers_, tViscosity_);
         if (!solved) {
-#pragma omp parallel if (n >= kParallelMinParticles)
-            {
+            teamRegion(n >= kParallelMinParticles, [&] {
                 const solver::CgStats st = solveViscosityTeam();
 #pragma omp master
                 lastViscous_ = st;
-            }
+            });
         }
         accountViscousSolve();
     }
@@ -320,12 +316,11 @@ void Simulation::step() {
     // next drift measures the shift with its own displacement since the list's build.
     if (shiftDue && !shifted) {
         ScopedTimer t(timers_, tRegularisation_);
-#pragma omp parallel if (n >= kParallelMinParticles)
-        {
+        teamRegion(n >= kParallelMinParticles, [&] {
             const sph::ShiftResult r = shifting_->shift(ps_, list_, shifting_->params().interval * dt);
 #pragma omp master
             shift = r;
-        }
+        });
         shifted = true;
     }
     if (shifted) {

@@ -33,8 +33,7 @@ void forChunks(std::size_t n, F&& f) {
 /// The same in a parallel region of its own (when n >= kParallelMinParticles).
 template <class F>
 void parallelChunks(std::size_t n, F&& f) {
-#pragma omp parallel if (n >= kParallelMinParticles)
-    forChunks(n, f);
+    teamRegion(n >= kParallelMinParticles, [&] { forChunks(n, f); });
 }
 
 }  // namespace rbcsph::simd

@@ -241,15 +241,12 @@ void FluidForces::computeRates(ParticleSet& ps, const neighbor::StripList& list,
                                const std::array<Vec2, kPhaseCount>& bodyForce) {
     prepareList(ps, list);
     const std::size_t n = ps.size();
-    SpinBarrier barrier;
-#pragma omp parallel if (n >= kParallelMinParticles)
-    {
-        const TeamBarrierScope scope(barrier);
+    teamRegion(n >= kParallelMinParticles, [&] {
         // Once per particle: p/rho^2, 1/rho, mu/rho, so the loop holds no divisions; the rates
         // start from the body force. (forChunks ends with the team's barrier.)
         simd::forChunks(n, [&](std::size_t b, std::size_t e) { prepareRange(ps, bodyForce, false, b, e); });
         addPairSums(ps, list);
-    }
+    });
 }
 
 void FluidForces::prepareRange(ParticleSet& ps, const std::array<Vec2, kPhaseCount>& bodyForce, bool withPressure,
