@@ -14,8 +14,11 @@
 
 namespace rbcsph::solver {
 
-/// Entries per chunk of a fixed-order sum.
-inline constexpr std::size_t kReductionChunk = 1024;
+/// Entries per chunk of a fixed-order sum. Small enough that a team's threads get about equal
+/// shares of the shear case's 4,832-entry vectors (19 chunks: 10 and 9; at 1,024 entries 3 and 2,
+/// and the conjugate-gradient loop's passes waited for the first thread: shear.toml 1 ms on two
+/// threads, the viscosity phase 2.07 -> 1.90 s).
+inline constexpr std::size_t kReductionChunk = 256;
 /// solveCg and dot called from serial code open a parallel region only from this size on (the
 /// chunks are the same, so the result is too; only the fork/join cost is saved). Called by
 /// every thread of a region, the solver shares its loops out whatever the size (core/team.hpp).
