@@ -58,21 +58,24 @@ CgStats solveTeam(LinearOperator& A, std::span<const Real> b, std::span<Real> x,
                   CgWorkspace& w, std::span<const Real> initialResidual) {
     const std::size_t n = A.size();
     const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
-    bool positive = true;
-#pragma omp single copyprivate(positive)
-    {
+    teamSingle([&] {
         for (auto* v : {&w.r, &w.z, &w.p, &w.q, &w.invDiag}) v->resize(n);
         w.partials.assign(4 * chunks, 0.0);
-        A.diagonal(w.invDiag);
-        for (Real& d : w.invDiag) {
-            positive = positive && d > 0;
-            d = 1.0 / d;
-        }
-    }
-    RBCSPH_CHECK(positive && "an SPD operator has a positive diagonal");
+    });
+    // The Jacobi preconditioner, shared out (on one thread it was a serial part of every step's
+    // solve that the other threads waited for).
+    if (A.sharesWork()) A.diagonal(w.invDiag);
+    else teamSingle([&] { A.diagonal(w.invDiag); });
     Real* __restrict partA = w.partials.data();
     Real* __restrict partB = w.partials.data() + 2 * chunks;
     Real* __restrict id = w.invDiag.data();
+    // (In partB: the next sum, b's norm, writes partA while a thread may still read these.)
+    const Real notPositive = teamSum(n, partB, [id](std::size_t k) {
+        const Real d = id[k];
+        id[k] = 1.0 / d;
+        return d > 0 ? 0.0 : 1.0;  // NaN too
+    });
+    RBCSPH_CHECK(notPositive == 0 && "an SPD operator has a positive diagonal");
     const Real* __restrict bp = b.data();
     const Real bb = teamSum(n, partA, [bp](std::size_t k) { return bp[k] * bp[k]; });
     CgStats st;

@@ -18,9 +18,9 @@ public:
     virtual void apply(std::span<const Real> x, std::span<Real> y) = 0;
     /// d = diag(A) (length n), for the Jacobi preconditioner.
     virtual void diagonal(std::span<Real> d) const = 0;
-    /// Whether apply, called by every thread of a parallel region, shares the product out
-    /// between them (core/team.hpp; then the solver calls it from every thread); otherwise the
-    /// solver calls it from one.
+    /// Whether apply and diagonal, called by every thread of a parallel region, share their work
+    /// out between them (core/team.hpp; then the solver calls them from every thread);
+    /// otherwise the solver calls them from one.
     virtual bool sharesWork() const { return false; }
 };
 

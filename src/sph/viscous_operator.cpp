@@ -234,7 +234,12 @@ void ViscousOperator::applyTwoTeam(std::span<const Real> x1, std::span<Real> y1,
 
 void ViscousOperator::diagonal(std::span<Real> d) const {
     RBCSPH_CHECK_EQ(d.size(), 2 * n_);
-    for (std::size_t i = 0; i < n_; ++i) d[2 * i] = d[2 * i + 1] = diag_[i];
+    asTeam(n_ >= kViscousParallelMinParticles, [&] {
+        forRows(n_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) d[2 * i] = d[2 * i + 1] = diag_[i];
+        });
+        return 0;
+    });
 }
 
 std::size_t ViscousOperator::pairCount() const {
