@@ -193,9 +193,10 @@ void Simulation::step() {
     // rebuild when due (one thread); the pair loop in two colours of blocks, the walls of each
     // pair of blocks updated in the first, the force terms beside it on one thread; the second
     // kick with its screen (and the terms' accelerations). Four synchronisations a step, the
-    // region's start and end included: each costs ~1.4-3 us on the development machine. The
-    // implicit viscous solve and the shift follow in the same region (their loops shared out,
-    // core/team.hpp).
+    // region's start and end included: the fork and join ~2.8 us on the development guest with
+    // two threads, the team's spin barriers ~0.3-0.5 us (core/team.hpp; one thread: no region,
+    // no waits). The implicit viscous solve and the shift follow in the same region (their
+    // loops shared out, core/team.hpp).
     teamRegion(n >= kParallelMinParticles, [&] {
         int tid = 0, threads = 1;
 #if defined(_OPENMP)
