@@ -44,14 +44,9 @@ public:
             else std::this_thread::yield();
         }
     }
-    /// The threads the machine runs at once (at least 1).
-    static int cores() noexcept {
-        static const int n = [] {
-            const unsigned c = std::thread::hardware_concurrency();
-            return c == 0 ? 1 : static_cast<int>(c);
-        }();
-        return n;
-    }
+    /// The processors this process may run on (its affinity mask, as libgomp counts them for
+    /// its own default and throttling; at least 1), counted once (team.cpp).
+    static int cores() noexcept;
     /// The processor's spin-wait hint.
     static void pause() noexcept {
 #if defined(__x86_64__) || defined(__i386__)
