@@ -181,13 +181,11 @@ void WallsAdami2012::updateShared(ParticleSet& ps, const neighbor::StripList& li
     }
     // The walls out of the fluid's reach take the no-fluid state.
     const std::size_t aloneChunks = (alone_.size() + kWallChunk - 1) / kWallChunk;
-#pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < aloneChunks; ++c) {
+    teamFor(aloneChunks, [&](std::size_t c) {
         const std::size_t kb = c * kWallChunk, ke = std::min(alone_.size(), kb + kWallChunk);
         for (std::size_t k = kb; k < ke; ++k) setWallState(ps, alone_[k], 0, 0, 0, 0, fluid.params().eos);
         prepareWalls(ps, fluid, bodyForce, alone_, kb, ke);
-    }
-    teamBarrier();
+    });
 }
 
 void WallsAdami2012::updateRange(ParticleSet& ps, const neighbor::StripList& list, sph::FluidForces& fluid,

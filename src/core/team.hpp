@@ -21,13 +21,18 @@
 
 namespace rbcsph {
 
-/// A barrier for the threads of one team that waits by spinning (a short spin with the
-/// processor's pause hint, then yielding the core; yielding at once when the team has more
-/// threads than the machine has cores, as libgomp throttles its own spin then), with no system
-/// call while the threads have cores of their own. Every write a thread
-/// made before wait() is visible to every thread after it (the arrivals' release, the last
-/// arrival's acquire and release of the generation). Reusable at once: a thread that leaves
-/// and arrives again counts for the next generation.
+/// Waits until done() by spinning: a short spin with the processor's pause hint, then yielding
+/// the core; yielding at once when the team of `threads` has more threads than the process may
+/// run on (SpinBarrier::cores(), as libgomp throttles its own spin then). No system call while
+/// the threads have cores of their own. The team's barriers and the pair loop's flags
+/// (FluidForces::waitFor) wait through it.
+template <class Done>
+void spinUntil(int threads, Done&& done) noexcept;
+
+/// A barrier for the threads of one team that waits by spinning (spinUntil). Every write a
+/// thread made before wait() is visible to every thread after it (the arrivals' release, the
+/// last arrival's acquire and release of the generation). Reusable at once: a thread that
+/// leaves and arrives again counts for the next generation.
 class SpinBarrier {
 public:
     void wait(int threads) noexcept {
@@ -38,11 +43,7 @@ public:
             generation_.store(generation + 1, std::memory_order_release);
             return;
         }
-        const int spinLimit = threads <= cores() ? 4096 : 0;
-        for (int spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
-            if (spins < spinLimit) pause();
-            else std::this_thread::yield();
-        }
+        spinUntil(threads, [&] { return generation_.load(std::memory_order_acquire) != generation; });
     }
     /// The processors this process may run on (its affinity mask, as libgomp counts them for
     /// its own default and throttling; at least 1), counted once (team.cpp).
@@ -60,6 +61,15 @@ private:
     alignas(64) std::atomic<int> arrived_{0};
     alignas(64) std::atomic<unsigned> generation_{0};
 };
+
+template <class Done>
+void spinUntil(int threads, Done&& done) noexcept {
+    const int spinLimit = threads <= SpinBarrier::cores() ? 4096 : 0;
+    for (int spins = 0; !done(); ++spins) {
+        if (spins < spinLimit) SpinBarrier::pause();
+        else std::this_thread::yield();
+    }
+}
 
 namespace detail {
 /// The barrier of the innermost region that declared one (TeamBarrierScope), and its level.
@@ -132,6 +142,16 @@ void teamRegion(bool parallel, F&& f) {
 #endif
     const TeamBarrierScope scope(barrier);
     f();
+}
+
+/// f(k) for k in [0, count), shared out between the caller's team (an orphaned `omp for`, static
+/// schedule; all on the caller outside a region), then the team's barrier: the loop every team
+/// pass is made of (simd::forChunks, the viscous operator's rows, the solver's chunks).
+template <class I, class F>
+void teamFor(I count, F&& f) {
+#pragma omp for schedule(static) nowait
+    for (I k = 0; k < count; ++k) f(k);
+    teamBarrier();
 }
 
 /// f() on one thread of the caller's team (`omp single` without its barrier), then the team's

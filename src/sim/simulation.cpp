@@ -161,12 +161,12 @@ void Simulation::step() {
     teamParts_.assign(2 * kPad, 0.0);
 #endif
     Real* const parts = teamParts_.data();
-    auto teamMax = [parts](int threads, std::size_t k) {
+    auto partsMax = [parts](int threads, std::size_t k) {
         Real m = 0;
         for (int t = 0; t < threads; ++t) m = std::max(m, parts[2 * kPad * static_cast<std::size_t>(t) + k]);
         return m;
     };
-    auto teamSum = [parts](int threads, std::size_t k) {
+    auto partsSum = [parts](int threads, std::size_t k) {
         Real s = 0;
         for (int t = 0; t < threads; ++t) s += parts[2 * kPad * static_cast<std::size_t>(t) + k];
         return s;
@@ -215,7 +215,7 @@ void Simulation::step() {
         }
         mine[0] = movedMine;
         teamBarrier();
-        const Real moved2 = teamMax(threads, 0);
+        const Real moved2 = partsMax(threads, 0);
         clock.lap(tIntegrate_);
         // The rebuild decision, taken by every thread alike (no barrier: nothing changes the
         // list unless all have decided to rebuild, and then they wait for one another first).
@@ -261,7 +261,7 @@ void Simulation::step() {
         if (tailInRegion && !failed) {
             teamBarrier();
             // The screen's count is complete after the barrier.
-            const Real badTeam = teamSum(threads, 1);
+            const Real badTeam = partsSum(threads, 1);
             clock.lap(tIntegrate_);
             bool converged = true;
             if (badTeam == 0 && implicitViscosity) {
@@ -288,7 +288,7 @@ void Simulation::step() {
         }
     });
     clock.lap(tailInRegion ? tRegularisation_ : tIntegrate_);
-    bad = teamSum(teamSize, 1);  // the region's end is a barrier
+    bad = partsSum(teamSize, 1);  // the region's end is a barrier
     if (shiftSumsInPairs) fluid_.setShiftSums({});
     if (!terms_.empty()) {
         // The terms' time is their own phase, taken out of the pair sums' that it ran beside.

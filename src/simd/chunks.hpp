@@ -19,15 +19,11 @@ inline constexpr std::size_t kChunk = 256;
 
 inline std::size_t chunkCount(std::size_t n) noexcept { return (n + kChunk - 1) / kChunk; }
 
-/// f(begin, end) for each chunk of [0, n), as an orphaned `omp for` (work-shared inside a
-/// parallel region, all chunks on the calling thread outside one), then the team's barrier
-/// (core/team.hpp).
+/// f(begin, end) for each chunk of [0, n), shared out between the caller's team (teamFor:
+/// all chunks on the calling thread outside a region), then the team's barrier.
 template <class F>
 void forChunks(std::size_t n, F&& f) {
-    const std::size_t chunks = chunkCount(n);
-#pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < chunks; ++c) f(c * kChunk, std::min(n, (c + 1) * kChunk));
-    teamBarrier();
+    teamFor(chunkCount(n), [&](std::size_t c) { f(c * kChunk, std::min(n, (c + 1) * kChunk)); });
 }
 
 /// The same in a parallel region of its own (when n >= kParallelMinParticles).

@@ -16,16 +16,14 @@ namespace {
 template <class F>
 void teamPass2(std::size_t n, Real* part, Real& s0, Real& s1, F&& f) {
     const std::size_t chunks = (n + kReductionChunk - 1) / kReductionChunk;
-#pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < chunks; ++c) {
+    teamFor(chunks, [&](std::size_t c) {
         const std::size_t k0 = c * kReductionChunk;
         const std::size_t k1 = k0 + kReductionChunk < n ? k0 + kReductionChunk : n;
         Real a[4], b[4];
         chunkPartials2(k0, k1, a, b, f);
         part[2 * c] = combine(a);
         part[2 * c + 1] = combine(b);
-    }
-    teamBarrier();
+    });
     s0 = 0;
     s1 = 0;
     for (std::size_t c = 0; c < chunks; ++c) {
@@ -80,9 +78,7 @@ CgStats solveTeam(LinearOperator& A, std::span<const Real> b, std::span<Real> x,
     const Real bb = teamSum(n, partA, [bp](std::size_t k) { return bp[k] * bp[k]; });
     CgStats st;
     if (bb == 0) {
-#pragma omp for schedule(static) nowait
-        for (std::size_t k = 0; k < n; ++k) x[k] = 0;
-        teamBarrier();
+        teamFor(n, [&](std::size_t k) { x[k] = 0; });
         st.converged = true;
         return st;
     }
@@ -127,6 +123,7 @@ CgStats solveTeam(LinearOperator& A, std::span<const Real> b, std::span<Real> x,
         });
         const Real beta = rzNew / rz;
         rz = rzNew;
+        // teamFor's loop with `simd` (a plain vector update).
 #pragma omp for simd schedule(static) nowait
         for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
         teamBarrier();

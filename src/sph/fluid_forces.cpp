@@ -4,7 +4,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <thread>
 #include <utility>
 
 #include "core/error.hpp"
@@ -447,10 +446,11 @@ void FluidForces::addPairSums(ParticleSet& ps, const neighbor::StripList& list,
 
 void FluidForces::waitFor(std::size_t b, std::uint64_t epoch) const {
     // A short spin (the neighbour's block is usually done or nearly), then yielding the core.
-    for (int spins = 0; blockDone_[b].load(std::memory_order_acquire) < epoch; ++spins) {
-        if (spins < 4096) SpinBarrier::pause();
-        else std::this_thread::yield();
-    }
+    int threads = 1;
+#if defined(_OPENMP)
+    threads = omp_get_num_threads();
+#endif
+    spinUntil(threads, [&] { return blockDone_[b].load(std::memory_order_acquire) >= epoch; });
 }
 
 }  // namespace rbcsph::sph

@@ -62,12 +62,10 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
         prepareSums(n);
         vol_.resize(n);
     });
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
+    teamFor(n, [&](std::size_t i) {
         vol_[i] = ps.mass[i] / ps.rho[i];
         sx_[i] = sy_[i] = 0;
-    }
-    teamBarrier();
+    });
     const Real* x = ps.x.data();
     const Real* y = ps.y.data();
     const Real* vol = vol_.data();
@@ -117,13 +115,12 @@ void ShiftingSun2017::computeSums(const ParticleSet& ps, const neighbor::StripLi
         }
     };
     // Even blocks at the same time, then odd ones: the order of every sum is the list's alone.
-    const auto blocks = static_cast<long long>(list.blockCount());
-    for (long long colour = 0; colour < 2; ++colour) {
-#pragma omp for schedule(static) nowait
-        for (long long b = colour; b < blocks; b += 2)
-            block(list.blockBegin(static_cast<std::size_t>(b)), list.blockBegin(static_cast<std::size_t>(b) + 1));
-        teamBarrier();
-    }
+    const std::size_t blocks = list.blockCount();
+    for (std::size_t colour = 0; colour < 2; ++colour)
+        teamFor((blocks + 1 - colour) / 2, [&](std::size_t k) {
+            const std::size_t b = colour + 2 * k;
+            block(list.blockBegin(b), list.blockBegin(b + 1));
+        });
 }
 
 void ShiftingSun2017::prepareSums(std::size_t n) {
@@ -153,8 +150,7 @@ ShiftResult ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) co
         sums_.resize(3 * chunks);
         capped_.resize(chunks);
     });
-#pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < chunks; ++c) {
+    teamFor(chunks, [&](std::size_t c) {
         const std::size_t i0 = c * kSumChunk, i1 = std::min(n, i0 + kSumChunk);
         std::size_t capped = 0;
         for (std::size_t i = i0; i < i1; ++i) {
@@ -167,17 +163,15 @@ ShiftResult ShiftingSun2017::apply(ParticleSet& ps, const Box& box, Real tau) co
         capped_[c] = capped;
         // The volume constraint's sums need only masses and densities, which the shift keeps.
         if (params_.conserveVolume) volumeSums(ps, i0, i1, &sums_[3 * c]);
-    }
-    teamBarrier();
+    });
     ShiftResult out;
     for (std::size_t c = 0; c < chunks; ++c) out.capped += capped_[c];
     if (params_.conserveVolume) {
         out.densityOffset = offsetFromSums(sums_.data(), chunks);
         const Real offset = out.densityOffset;
-#pragma omp for schedule(static) nowait
-        for (std::size_t i = 0; i < n; ++i)
+        teamFor(n, [&](std::size_t i) {
             if (ps.phase[i] != kWall) ps.rho[i] += offset;
-        teamBarrier();
+        });
     }
     return out;
 }

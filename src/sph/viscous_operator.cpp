@@ -20,9 +20,7 @@ constexpr std::size_t kRowsPerItem = 256;
 template <class F>
 void forRows(std::size_t n, F&& f) {
     const std::size_t items = (n + kRowsPerItem - 1) / kRowsPerItem;
-#pragma omp for schedule(static) nowait
-    for (std::size_t c = 0; c < items; ++c) f(c * kRowsPerItem, std::min(n, (c + 1) * kRowsPerItem));
-    teamBarrier();
+    teamFor(items, [&](std::size_t c) { f(c * kRowsPerItem, std::min(n, (c + 1) * kRowsPerItem)); });
 }
 
 /// Compressed rows from the (row, partner, slot) triples that `pairs(add)` gives, twice (once to
